@@ -19,6 +19,7 @@ Runner addTri2QuadCommand(CLI::App& app);
 Runner addFieldCommand(CLI::App& app);
 Runner addExtractCommand(CLI::App& app);
 Runner addParamCommand(CLI::App& app);
+Runner addRemeshCommand(CLI::App& app);
 
 // The output flags every pipeline command has: --json, --report FILE, -q/--quiet.
 void addReportFlags(CLI::App& sub, bool& json, std::string& report, bool& quiet);

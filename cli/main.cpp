@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add(rmiq::cli::addFieldCommand);
   add(rmiq::cli::addExtractCommand);
   add(rmiq::cli::addParamCommand);
+  add(rmiq::cli::addRemeshCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,7 +18,10 @@ double peakRssMb() {
 }
 
 void StageLog::finish(const std::string& name, std::chrono::steady_clock::time_point t0) {
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  record(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+void StageLog::record(const std::string& name, double s) {
   total_ += s;
   const double mb = peakRssMb();
   stages_.push_back({{"name", name}, {"seconds", s}, {"peak_rss_mb", mb}});

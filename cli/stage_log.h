@@ -28,6 +28,8 @@ class StageLog {
       return result;
     }
   }
+  // A stage timed elsewhere (the library's progress callback).
+  void record(const std::string& name, double seconds);
   nlohmann::json json() const { return stages_; }
   double totalSeconds() const { return total_; }
 

@@ -80,11 +80,17 @@ TriangleConstraints orientationConstraints(const TriMesh& mesh, const field::Cha
                                            const ParamVariables& vars, Index f, double h,
                                            const OrientationOptions& options) {
   const std::array<Vec2, 3> ref = referenceTriangle(mesh, vars, f, h);
-  Index cu[3], cv[3];
+  std::array<Index, 3> cu, cv;
   for (int i = 0; i < 3; ++i) {
     const Index w = layout.cornerWedge[3 * f + i];
     cu[i] = vars.u(w), cv[i] = vars.v(w);
   }
+  return orientationConstraints(ref, cu, cv, options);
+}
+
+TriangleConstraints orientationConstraints(const std::array<Vec2, 3>& ref, const std::array<Index, 3>& cuIn,
+                                           const std::array<Index, 3>& cvIn, const OrientationOptions& options) {
+  const Index cu[3] = {cuIn[0], cuIn[1], cuIn[2]}, cv[3] = {cvIn[0], cvIn[1], cvIn[2]};
   const double eps = options.epsilonRel;
   TriangleConstraints out;
   const Eigen::Vector3d unit[3] = {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)};

@@ -35,6 +35,11 @@ TriangleConstraints orientationConstraints(const TriMesh& mesh, const field::Cha
                                            const ParamVariables& vars, Index f, double edgeLength,
                                            const OrientationOptions& options = {});
 
+// The same for any triangle given by its reference shape `ref` (ccw, in grid units) and the
+// variables of its corners' u and v (used on M_- by the integer stage).
+TriangleConstraints orientationConstraints(const std::array<Vec2, 3>& ref, const std::array<Index, 3>& cu,
+                                           const std::array<Index, 3>& cv, const OrientationOptions& options = {});
+
 // Normalized value of a row at x (>= 0 feasible; 1 at the reference shape).
 double rowValue(const solver::LinearRow& row, const solver::Vector& x);
 

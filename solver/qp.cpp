@@ -93,6 +93,11 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt) : impl_(st
   const SparseMatrix Tt = m.sub.T.transpose();
   m.H = (Tt * p.Q * m.sub.T).pruned();
   m.h = Tt * (p.c + p.Q * m.sub.x0);
+  if (m.H.rows() == 0) {  // the equalities determine everything
+    m.factored = true;
+    m.yFree = Vector::Zero(0);
+    return;
+  }
   m.chol.analyzePattern(m.H);
   m.factored = m.chol.factorize(m.H);
   if (m.factored) m.yFree = m.chol.solve(-m.h);
@@ -134,6 +139,14 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const Vector d = gRhs - G * sub.x0;
   auto done = [&](QpResult& res) { finish(session.problem, inequalities, res); };
   Vector y = session.yFree;
+  if (T.cols() == 0) {  // nothing free: x0 is the only candidate
+    r.x = sub.x0;
+    const Vector slack = G * r.x - gRhs;
+    r.status = slack.size() == 0 || slack.minCoeff() >= 0 ? QpStatus::Optimal : QpStatus::Infeasible;
+    if (r.status == QpStatus::Infeasible) r.message = "the equalities fix every variable and violate an inequality";
+    done(r);
+    return r;
+  }
   if (C.rows() == 0) {
     r.x = T * y + sub.x0;
     r.status = y.allFinite() ? QpStatus::Optimal : QpStatus::NumericalFailure;

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include "miqp/separator_constraints.h"
+
+#include <cmath>
+#include <set>
+
+namespace rmiq::miqp {
+
+separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const GridProblem& g, const solver::Vector& x) {
+  separate::SeamlessMesh s;
+  s.faces = minus.mesh.mesh.faces;
+  s.uv = g.cornerUV(x);
+  s.opposite = minus.opposite;
+  s.transition.resize(s.opposite.size());
+  for (size_t h = 0; h < s.opposite.size(); ++h) s.transition[h] = g.transition(static_cast<Index>(h), x);
+  s.cone = minus.cone;
+  return s;
+}
+
+std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::Vector& x,
+                                            const std::vector<separate::ConePath>& paths) {
+  std::vector<Separator> out;
+  for (const separate::ConePath& p : paths) {
+    const LinearVec2 b = g.pathExpression(p.endCorner, p.crossed);
+    const Index wa = g.cornerWedge[p.startCorner];
+    auto value = [&](const solver::LinearRow& r) {
+      double v = 0;
+      for (auto [k, a] : r.terms) v += a * x[k];
+      return v;
+    };
+    const Vec2 delta(value(b.u) - x[g.u(wa)], value(b.v) - x[g.v(wa)]);
+    const int axis = std::fabs(delta.x()) >= std::fabs(delta.y()) ? 0 : 1;
+    const double sign = delta[axis] >= 0 ? 1.0 : -1.0;
+    Separator s;
+    s.path = p;
+    const solver::LinearRow& comp = axis == 0 ? b.u : b.v;
+    for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
+    s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
+    s.row.rhs = 1.0;
+    s.key = std::to_string(std::min(p.coneA, p.coneB)) + ":" + std::to_string(std::max(p.coneA, p.coneB)) + ":" +
+            std::to_string(std::lround(p.length * 1e6));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const GridProblem& g,
+                                 const SeparatorStageOptions& opt, const solver::QpOptions& qp) {
+  SeparatorStage st;
+  std::set<std::string> seen;
+  size_t before = 0;  // rows of the earlier rounds
+  for (int round = 0; round <= opt.maxRounds; ++round) {
+    const solver::QpResult r = solveRelaxation(g, st.rows, {}, qp);
+    if (r.status != solver::QpStatus::Optimal) {
+      st.relaxationFeasible = false;
+      st.rows.resize(before);  // the last round's separators made it infeasible: drop them
+      st.pairs = static_cast<Index>(before);
+      break;
+    }
+    if (round == opt.maxRounds) break;
+    before = st.rows.size();
+    st.rounds = round + 1;
+    const auto paths = separate::closeConePairs(seamlessMesh(minus, g, r.x), opt.search);
+    bool added = false;
+    for (Separator& s : separatorConstraints(g, r.x, paths)) {
+      if (!seen.insert(s.key).second) continue;
+      st.rows.push_back(std::move(s.row));
+      ++st.pairs;
+      added = true;
+    }
+    if (!added) break;
+  }
+  return st;
+}
+
+}  // namespace rmiq::miqp

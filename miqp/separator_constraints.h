@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+// Stage 5 in the variables of stage 6 (paper Sec. 3.3): the close cone pairs of the current
+// solution (separate/separators.h) become sign-fixed separators |du| >= 1 or |dv| >= 1 (the
+// larger component of the current difference), with the difference expressed in the chart
+// of the first cone through the transitions along the path (translations are variables).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "miqp/branch_and_bound.h"
+#include "separate/separators.h"
+
+namespace rmiq::miqp {
+
+// M_- under solution x as the separator search sees it.
+separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const GridProblem& problem,
+                                    const solver::Vector& x);
+
+struct Separator {
+  separate::ConePath path;
+  solver::LinearRow row;  // s * (delta_axis) >= 1
+  std::string key;        // identifies the pair and path (to add each once)
+};
+std::vector<Separator> separatorConstraints(const GridProblem& problem, const solver::Vector& x,
+                                            const std::vector<separate::ConePath>& paths);
+
+struct SeparatorStageOptions {
+  separate::SeparatorOptions search;
+  int maxRounds = 8;
+};
+struct SeparatorStage {
+  std::vector<solver::LinearRow> rows;
+  Index pairs = 0;
+  int rounds = 0;
+  bool relaxationFeasible = true;  // false: the last relaxation failed (the rows of that round are dropped)
+};
+// Solve the relaxation, add separators for the close pairs, re-solve, until no new pair.
+SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const GridProblem& problem,
+                                 const SeparatorStageOptions& options, const solver::QpOptions& qp);
+
+}  // namespace rmiq::miqp

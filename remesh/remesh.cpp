@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+#include "remesh/remesh.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "field/singularities.h"
+#include "mesh/connectivity.h"
+#include "mesh/error.h"
+#include "miqp/separator_constraints.h"
+
+namespace rmiq::remesh {
+namespace {
+
+class Timer {
+ public:
+  Timer(RemeshStats& stats, const RemeshOptions& opt) : stats_(stats), opt_(opt) {}
+  template <class Fn>
+  auto run(const std::string& name, Fn&& fn) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto result = fn();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats_.stageSeconds.emplace_back(name, s);
+    if (opt_.onStage) opt_.onStage(name, s);
+    return result;
+  }
+
+ private:
+  RemeshStats& stats_;
+  const RemeshOptions& opt_;
+};
+
+double surfaceArea(const TriMesh& m) {
+  double a = 0;
+  for (const auto& f : m.faces)
+    a += 0.5 * (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
+  return a;
+}
+
+double meanEdgeLength(const PolyMesh& q) {
+  double sum = 0;
+  Index count = 0;
+  for (Index f = 0; f < q.numFaces(); ++f) {
+    const Index* c = q.face(f);
+    for (Index i = 0; i < q.degree(f); ++i)
+      sum += (q.positions[c[i]] - q.positions[c[(i + 1) % q.degree(f)]]).norm(), ++count;
+  }
+  return count ? sum / count : 0;
+}
+
+}  // namespace
+
+RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
+  RemeshResult out;
+  RemeshStats& st = out.stats;
+  Timer timer(st, opt);
+  st.inputVertices = mesh.numVertices(), st.inputFaces = mesh.numFaces();
+  const Connectivity conn(mesh);
+
+  // ---- stages 1-2: features, cross field, cones, cut graph ----
+  const field::FeatureGraph features =
+      timer.run("features", [&] { return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges); });
+  const field::CrossField cross = timer.run("field", [&] {
+    return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
+                                 : field::crossFieldFromDirections(mesh, opt.userField);
+  });
+  const field::Singularities sing =
+      timer.run("cones", [&] { return field::computeMatchingsAndCones(mesh, conn, features, cross); });
+  const field::ChartLayout layout =
+      timer.run("cut", [&] { return field::buildCutGraph(mesh, conn, features, sing, opt.cut); });
+  const std::vector<std::string> problems = field::checkChartLayout(mesh, conn, sing, layout);
+  if (!problems.empty()) throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
+  st.cones = static_cast<Index>(sing.cones.size());
+  st.featureVertices = static_cast<Index>(sing.featureVertices.size());
+  st.featureEdges = static_cast<Index>(features.edges.size());
+
+  // ---- stage 3: relaxed map ----
+  param::RelaxedOptions ro = opt.relaxed;
+  ro.sizing = opt.sizing;
+  const double area = surfaceArea(mesh);
+  if (opt.targetQuads > 0) ro.sizing.edgeLength = std::sqrt(area / opt.targetQuads), ro.sizing.vertexSizing.clear();
+  ro.energy.alpha = opt.alpha;
+  ro.orientationConstraints = true;
+  const param::RelaxedMap relaxed = timer.run(
+      "relaxed", [&] { return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro); });
+  if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
+    throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") + solver::toString(relaxed.status) + ", " +
+                                              std::to_string(relaxed.flips.faces.size()) +
+                                              " flipped triangles: " + relaxed.message);
+  st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
+  st.relaxedOrientationRows = static_cast<Index>(relaxed.orientationRows.size());
+  if (!relaxed.problem.faceEdgeLength.empty()) {
+    double mean = 0;
+    for (double h : relaxed.problem.faceEdgeLength) mean += h;
+    st.requestedEdgeLength = mean / relaxed.problem.faceEdgeLength.size();
+    st.requestedQuads = area / (st.requestedEdgeLength * st.requestedEdgeLength);
+  }
+
+  // ---- stage 4: decimation ----
+  const decimate::DecimatedMap minus =
+      timer.run("decimate", [&] { return decimate::decimate(relaxed, conn, features, sing, opt.decimate); });
+  st.decimatedVertices = minus.numVertices(), st.decimatedFaces = minus.numFaces();
+  st.integerCriticalSplits = minus.stats.integerCriticalSplits;
+  if (minus.stats.flippedOrDegenerate != 0)
+    throw Error(ErrorCode::Internal, "decimation produced " + std::to_string(minus.stats.flippedOrDegenerate) +
+                                         " flipped triangles");
+
+  // ---- stage 5: separators ----
+  miqp::SeparatorStage sep;
+  if (opt.separators) {
+    sep = timer.run("separators", [&] {
+      const miqp::GridProblem g = miqp::buildGridProblem(minus, opt.miqp.problem);
+      miqp::SeparatorStageOptions so;
+      so.search = opt.separatorSearch;
+      so.maxRounds = opt.maxSeparatorRounds;
+      return miqp::computeSeparators(minus, g, so, opt.miqp.qp);
+    });
+  }
+  st.separators = static_cast<Index>(sep.rows.size());
+  st.separatorRounds = sep.rounds;
+
+  // ---- stages 6-9, at a larger scale again while the quads fold on the surface ----
+  // The map is valid by construction, but a coarse quad's straight edges can cut a curved
+  // surface or boundary badly enough to fold it (scaled Jacobian <= 0) or turn it against
+  // the surface; a finer grid follows the surface more closely, so the attempt is repeated
+  // with sqrt 2 times the density until the quad mesh verifies.
+  miqp::MiqpOptions mo = opt.miqp;
+  mo.problem.alpha = opt.alpha;
+  for (int attempt = 0; attempt <= opt.maxRefinementAttempts; ++attempt) {
+    out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, sep.rows, mo); });
+    if (!out.integer.valid) {
+      out.message = "no valid integer-grid map: " + out.integer.message;
+      return out;
+    }
+    st.scale = out.integer.problem.scale;
+    st.attempts = attempt + 1;
+
+    // ---- stage 7: M_int ----
+    out.integerMap.mesh = minus.mesh.mesh;
+    out.integerMap.uv = out.integer.cornerUV;
+
+    // ---- stage 8: extraction, vertices on the input surface ----
+    extract::ExtractResult ex =
+        timer.run("extract", [&] { return extract::extractQuadMesh(out.integerMap, opt.extract); });
+    out.extractStats = ex.stats;
+    out.quads = std::move(ex.quads);
+    st.placementWalkFailures = 0;
+    timer.run("place", [&] {
+      for (Index v = 0; v < out.quads.numVertices(); ++v) {
+        const extract::SurfacePoint& p = ex.vertexLocation[v];
+        const decimate::RelaxedPoint q = decimate::locateOnInput(minus, p.face, p.bary);
+        if (!q.ok) ++st.placementWalkFailures;
+        out.quads.positions[v] = q.position;  // clamped into the last triangle of the walk when it failed
+      }
+      return 0;
+    });
+
+    // ---- stage 9: verification ----
+    out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
+    verify::QuadCheckOptions qo = opt.check;
+    qo.seed = opt.seed;
+    out.quadCheck = timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &mesh, qo); });
+    st.achievedEdgeLength = meanEdgeLength(out.quads);
+    out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
+    out.message.clear();
+    if (!out.mapCheck.valid) out.message += "integer-grid map invalid; ";
+    if (!ex.stats.complete()) out.message += std::to_string(ex.stats.unclosedFaces) + " unclosed faces; ";
+    for (const std::string& r : out.quadCheck.reasons) out.message += r + "; ";
+    if (out.valid || !out.mapCheck.valid) break;
+    mo.problem.scale = out.integer.problem.scale * std::sqrt(2.0);
+  }
+  out.integer.problem = {};  // large, not needed by callers
+  return out;
+}
+
+}  // namespace rmiq::remesh

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// The whole pipeline as one call (paper Fig. 2; DESIGN.md stages 1-9): a triangle mesh in,
+// a verified quad mesh out.
+//   1 features  2 cross field, cones, cut graph  3 relaxed map with orientation constraints
+//   4 decimation M_-  5 singularity separators  6 branch and bound on (P2)
+//   7 the integer-grid map M_int  8 extraction, quad vertices placed on the input surface
+//   through the decimation maps  9 verification of the map and of the quad mesh.
+// The result is never invalid silently: `valid` is the verdict of stage 9, and `message`
+// says what failed when it is false.
+#pragma once
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "decimate/decimate.h"
+#include "extract/extract.h"
+#include "field/cross_field.h"
+#include "field/cut_graph.h"
+#include "field/features.h"
+#include "miqp/branch_and_bound.h"
+#include "param/relaxed.h"
+#include "separate/separators.h"
+#include "verify/map_check.h"
+#include "verify/quad_check.h"
+
+namespace rmiq::remesh {
+
+struct RemeshOptions {
+  // Size: quad edge length `sizing.edgeLength` (absolute) or `sizing.edgeRel` x the bounding-box
+  // diagonal (default 0.025), or per-vertex `sizing.vertexSizing`; `targetQuads` > 0 overrides
+  // them with sqrt(area / targetQuads).
+  param::SizingOptions sizing;
+  double targetQuads = 0;
+  double alpha = 0.5;                     // anisotropy of E2 and E4
+  field::FeatureOptions features;         // sharp-edge detection (angle, noise filter)
+  std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
+  std::vector<Vec3> userField;            // optional: one direction per face replaces the smooth cross field
+  field::CrossFieldOptions field;
+  field::CutGraphOptions cut;
+  param::RelaxedOptions relaxed;          // sizing and alpha are taken from above
+  decimate::DecimateOptions decimate;     // ablations: collapses = false, splitIntegerCritical = false
+  bool separators = true;                 // stage 5 (ablation: false)
+  separate::SeparatorOptions separatorSearch;
+  int maxSeparatorRounds = 8;             // re-solve and search again while new close pairs appear
+  miqp::MiqpOptions miqp;
+  int maxRefinementAttempts = 6;          // re-solve at sqrt 2 x the density while the quads fold on the surface
+  extract::ExtractOptions extract;
+  verify::QuadCheckOptions check;         // stage 9 (distances sampled with check.samples)
+  std::uint64_t seed = 1;                 // only where randomness enters (sampling in the check)
+  // Called after every stage with its name and seconds (progress lines of the command line).
+  std::function<void(const std::string& stage, double seconds)> onStage;
+};
+
+struct RemeshStats {
+  Index inputVertices = 0, inputFaces = 0;
+  Index cones = 0, featureVertices = 0, featureEdges = 0;
+  Index relaxedFlipsUnconstrained = 0, relaxedOrientationRows = 0;
+  Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
+  Index separators = 0;                   // separator inequalities added
+  int separatorRounds = 0;
+  double requestedEdgeLength = 0;         // world units
+  double achievedEdgeLength = 0;          // mean quad edge length
+  double requestedQuads = 0;              // area / h^2
+  Index placementWalkFailures = 0;        // quad vertices whose walk to the input surface ended early
+  int attempts = 0;                       // stage 6-9 runs (more than 1: the quads folded on the surface)
+  double scale = 1;                       // 2^k of the primal heuristic (1 = the requested size)
+  std::vector<std::pair<std::string, double>> stageSeconds;
+};
+
+struct RemeshResult {
+  PolyMesh quads;                          // vertices on the input surface
+  ParamMesh integerMap;                    // M_int: M_- with its integer-grid map (corner uv)
+  verify::QuadCheckReport quadCheck;
+  verify::MapCheckReport mapCheck;
+  extract::ExtractStats extractStats;
+  miqp::IntegerGridMap integer;            // objective, bound, gap, search statistics (problem cleared)
+  RemeshStats stats;
+  bool valid = false;                      // quad mesh and map verified
+  std::string message;                     // why not, when !valid
+};
+
+// `mesh` must be a valid manifold oriented triangle mesh (mesh/prepare.h).
+RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& options = {});
+
+}  // namespace rmiq::remesh
