@@ -9,9 +9,6 @@
 
 #include "param/relaxed.h"
 #include "solver/elimination.h"
-#include <cstdio>
-#include <cstdlib>
-static bool dbg() { static bool d = std::getenv("RMIQ_DEBUG") != nullptr; return d; }
 
 namespace rmiq::miqp {
 namespace {
@@ -43,12 +40,10 @@ Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& s
   for (size_t i = 0; i < g.integerVariables.size(); ++i) {
     const Index k = g.integerVariables[i];
     if (!fixed[k]) {
-      if (dbg() && std::fabs(x[k] - std::round(x[k])) > 1e-9) { const Index a = (k - 2 * g.numWedges) / 2; Index cnt = 0; for (Index h = 0; h < (Index)g.halfedgeArc.size(); ++h) cnt += g.halfedgeArc[h] == a; std::fprintf(stderr, "  var %d class %d value %.12g arc %d rot %d halfedges %d\n", k, g.integerClass[i], x[k], a, g.arcRotation[a], cnt); }
       fixes.emplace_back(k, std::round(x[k]));
     }
   }
   const solver::QpResult r = solveRelaxation(g, sep, fixes, qp);
-  if (dbg()) std::fprintf(stderr, "finalize: %s it %d slack %g eq %g %s\n", solver::toString(r.status), r.iterations, r.minInequalitySlack, r.maxEqualityViolation, r.message.c_str());
   if (!feasible(r)) return c;
   c.x = r.x;
   for (Index k : g.integerVariables) c.x[k] = std::round(c.x[k]);  // exact (already within round-off)
@@ -56,7 +51,6 @@ Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& s
   // below decides validity on the corner coordinates actually written.
   const param::FlipCount flips = param::countFlips(g.cornerUV(c.x));
   c.valid = flips.faces.empty();
-  if (dbg()) std::fprintf(stderr, "finalize flips %zu\n", flips.faces.size());
   c.objective = g.energy(c.x);
   return c;
 }
@@ -116,7 +110,6 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
       }
     }
     const solver::QpResult r = solveRelaxation(g, sep, fixes, qp);
-    if (dbg()) std::fprintf(stderr, "round class %d: %s it %d slack %g %s\n", cls, solver::toString(r.status), r.iterations, r.minInequalitySlack, r.message.c_str());
     if (!feasible(r)) return {};
     x = r.x;
   }
@@ -288,11 +281,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus, const st
       st.integerVariables = static_cast<Index>(g.integerVariables.size());
       st.orientationRows = static_cast<Index>(g.orientationRows.size());
     }
-    const double elapsed = secondsSince(t0);
     const Index nodes = k == 0 ? opt.nodeLimit : opt.scaledNodeLimit;
     const double time = k == 0 ? opt.timeLimit : std::max(1.0, 0.25 * opt.timeLimit);
     SearchResult r = search(g, sep, opt, nodes, time, st, t0);
-    if (dbg()) std::fprintf(stderr, "scale %g: %s valid %d after %.2f s\n", po.scale, r.stop.c_str(), r.best.valid, secondsSince(t0) - elapsed);
     if (k == 0) st.rootBound = r.rootBound;
     if (!r.best.valid) {
       if (k == 0) out.message = r.message;
