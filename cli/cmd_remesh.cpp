@@ -61,7 +61,10 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"folded", q.foldedQuads},
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
-  j["extract"] = {{"quads", r.extractStats.quads}, {"unclosed_faces", r.extractStats.unclosedFaces}};
+  j["extract"] = {{"quads", r.extractStats.quads},
+                  {"unclosed_faces", r.extractStats.unclosedFaces},
+                  {"placement_walk_failures", s.placementWalkFailures},
+                  {"attempts", s.attempts}};
   j["valid"] = r.valid;
   if (!r.valid) j["reason"] = r.message;
   return j;
@@ -72,40 +75,54 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
 Runner addRemeshCommand(CLI::App& app) {
   struct Args {
     std::string input, output, report, sizing, field, featureFile, writeMap, ablation;
-    bool json = false, quiet = false, layout = false, noFeatures = false, features = false, keepInvalid = false;
+    bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
+         features = false, keepInvalid = false;
     double edge = 0, edgeRel = 0.025, quads = 0, alpha = 0.5, timeLimit = 30;
     remesh::RemeshOptions options;
     Args() { options.features.minSharpComponentEdges = 8; }  // isolated creases are scan noise
   };
   auto args = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand("remesh", "Triangle mesh -> verified pure-quad mesh (all stages)");
+  CLI::App* sub =
+      app.add_subcommand("remesh", "Triangle mesh -> verified pure-quad mesh (all stages)");
   sub->add_option("input", args->input, "Triangle mesh (.obj .off .ply .stl)")->required();
   sub->add_option("-o,--output", args->output, "Quad mesh (.obj or .off), written only when valid");
   sub->add_option("--edge", args->edge, "Target quad edge length (absolute; overrides --edge-rel)");
-  sub->add_option("--edge-rel", args->edgeRel, "Target edge length / bounding-box diagonal")->capture_default_str();
-  sub->add_option("--quads", args->quads, "Approximate number of quads (overrides --edge/--edge-rel)");
+  sub->add_option("--edge-rel", args->edgeRel, "Target edge length / bounding-box diagonal")
+      ->capture_default_str();
+  sub->add_option("--quads", args->quads,
+                  "Approximate number of quads (overrides --edge/--edge-rel)");
   sub->add_flag("--layout", args->layout, "Coarse quad layout preset: alpha 0.1, edge-rel 0.2");
-  sub->add_option("--alpha", args->alpha, "Anisotropy of the energy (0.5: isotropic quads)")->capture_default_str();
+  sub->add_option("--alpha", args->alpha, "Anisotropy of the energy (0.5: isotropic quads)")
+      ->capture_default_str();
   sub->add_flag("--features", args->features, "Detect sharp edges (default)");
-  sub->add_flag("--no-features", args->noFeatures, "No sharp-edge detection (boundaries stay aligned)");
-  sub->add_option("--feature-angle", args->options.features.featureAngleDeg, "Dihedral angle (degrees) of sharp edges")
+  sub->add_flag("--no-features", args->noFeatures,
+                "No sharp-edge detection (boundaries stay aligned)");
+  sub->add_option("--feature-angle", args->options.features.featureAngleDeg,
+                  "Dihedral angle (degrees) of sharp edges")
       ->capture_default_str();
   sub->add_option("--min-feature-edges", args->options.features.minSharpComponentEdges,
                   "Drop connected sets of sharp edges with fewer edges (scan noise)")
       ->capture_default_str();
-  sub->add_option("--feature-file", args->featureFile, "Extra feature edges: vertex index pairs or OBJ `l` lines");
+  sub->add_option("--feature-file", args->featureFile,
+                  "Extra feature edges: vertex index pairs or OBJ `l` lines");
   sub->add_option("--field", args->field, "Use this cross field (one 3D direction per face)");
-  sub->add_option("--sizing", args->sizing, "Per-vertex target edge lengths (one number per input vertex)");
-  sub->add_option("--time-limit", args->timeLimit, "Seconds for the branch-and-bound search")->capture_default_str();
-  sub->add_option("--node-limit", args->options.miqp.nodeLimit, "QP relaxations in the search")->capture_default_str();
+  sub->add_option("--sizing", args->sizing,
+                  "Per-vertex target edge lengths (one number per input vertex)");
+  sub->add_option("--time-limit", args->timeLimit, "Seconds for the branch-and-bound search")
+      ->capture_default_str();
+  sub->add_option("--node-limit", args->options.miqp.nodeLimit, "QP relaxations in the search")
+      ->capture_default_str();
   sub->add_option("--gap", args->options.miqp.relativeGap, "Stop the search at this relative gap")
       ->capture_default_str();
-  sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")->capture_default_str();
+  sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")
+      ->capture_default_str();
   sub->add_option("--ablation", args->ablation,
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));
   sub->add_option("--write-map", args->writeMap, "Write the integer-grid map M_int (OBJ with vt)");
-  sub->add_flag("--keep-invalid", args->keepInvalid, "Write -o even when the result is invalid (for debugging)");
+  sub->add_flag("--keep-invalid", args->keepInvalid,
+                "Write -o even when the result is invalid (for debugging)");
+  sub->add_flag("-v,--verbose", args->verbose, "Log the integer search on stderr");
   addReportFlags(*sub, args->json, args->report, args->quiet);
   return [args] {
     StageLog log(args->quiet || args->json);
@@ -120,7 +137,8 @@ Runner addRemeshCommand(CLI::App& app) {
     o.alpha = args->alpha;
     o.miqp.timeLimit = args->timeLimit;
     if (!args->sizing.empty())
-      o.sizing.vertexSizing = param::readVertexSizing(args->sizing, prepared.fileVertex, prepared.summary.fileVertices);
+      o.sizing.vertexSizing =
+          param::readVertexSizing(args->sizing, prepared.fileVertex, prepared.summary.fileVertices);
     std::vector<std::array<Index, 2>> user = file.lines;
     if (!args->featureFile.empty()) {
       const auto more = field::readFeatureEdgeFile(args->featureFile);
@@ -128,9 +146,14 @@ Runner addRemeshCommand(CLI::App& app) {
     }
     o.userFeatureEdges = field::mapFileVertexPairs(user, prepared.fileVertex);
     if (!args->field.empty()) o.userField = field::readCrossFieldFile(args->field);
-    if (args->ablation == "no-decimation") o.decimate.collapses = false, o.decimate.delaunayFlips = false;
+    if (args->ablation == "no-decimation")
+      o.decimate.collapses = false, o.decimate.delaunayFlips = false;
     if (args->ablation == "no-separators") o.separators = false;
     if (args->ablation == "no-integer-critical-splits") o.decimate.splitIntegerCritical = false;
+    if (args->verbose)
+      o.miqp.log = [](const std::string& line) {
+        std::fprintf(stderr, "[rmiq]   %s\n", line.c_str());
+      };
     o.onStage = [&log](const std::string& name, double s) { log.record(name, s); };
     remesh::RemeshResult r;
     try {
@@ -144,7 +167,8 @@ Runner addRemeshCommand(CLI::App& app) {
     j["file"] = args->input;
     if (r.valid || args->keepInvalid) {
       if (!args->output.empty()) log.run("write", [&] { writePolyMesh(args->output, r.quads); });
-      if (!args->writeMap.empty() && !r.integerMap.uv.empty()) writeParamMeshObj(args->writeMap, r.integerMap);
+      if (!args->writeMap.empty() && !r.integerMap.uv.empty())
+        writeParamMeshObj(args->writeMap, r.integerMap);
     }
     j["stages"] = log.json();
     j["total_seconds"] = log.totalSeconds();
@@ -154,14 +178,18 @@ Runner addRemeshCommand(CLI::App& app) {
     } else {
       const auto& q = r.quadCheck;
       std::printf("%s: %s\n", args->input.c_str(), r.valid ? "VALID" : "INVALID");
-      std::printf("  %d quads, %d irregular vertices, Hausdorff %.3g%% of the diagonal, scaled Jacobian min %.3f\n",
-                  q.quads, q.irregularInterior + q.irregularBoundary, 100 * q.hausdorffRel, q.sjMin);
-      std::printf("  %d cones, M_- %d vertices, %d separators, B&B %d nodes, gap %.3g (%s)\n", r.stats.cones,
-                  r.stats.decimatedVertices, r.stats.separators, r.integer.stats.nodes, r.integer.gap,
-                  r.integer.stats.stop.c_str());
+      std::printf(
+          "  %d quads, %d irregular vertices, Hausdorff %.3g%% of the diagonal, scaled Jacobian "
+          "min %.3f\n",
+          q.quads, q.irregularInterior + q.irregularBoundary, 100 * q.hausdorffRel, q.sjMin);
+      std::printf("  %d cones, M_- %d vertices, %d separators, B&B %d nodes, gap %.3g (%s)\n",
+                  r.stats.cones, r.stats.decimatedVertices, r.stats.separators,
+                  r.integer.stats.nodes, r.integer.gap, r.integer.stats.stop.c_str());
       if (r.stats.scale > 1)
-        std::printf("  requested size not reachable with a valid map: grid %gx finer (about %.0f quads requested)\n",
-                    r.stats.scale, r.stats.requestedQuads);
+        std::printf(
+            "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "
+            "requested)\n",
+            r.stats.scale, r.stats.requestedQuads);
       if (!r.valid) std::printf("  reason: %s\n", r.message.c_str());
       if (r.valid && !args->output.empty()) std::printf("  wrote %s\n", args->output.c_str());
     }

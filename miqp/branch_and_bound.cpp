@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <tuple>
 
@@ -17,11 +18,14 @@ using Clock = std::chrono::steady_clock;
 using Fixes = std::vector<std::pair<Index, double>>;
 constexpr double kIntegral = 1e-7;  // a value this close to an integer counts as integral
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 bool feasible(const solver::QpResult& r) {
   return r.status == solver::QpStatus::Optimal ||
-         (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0 && r.maxEqualityViolation < 1e-7);
+         (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0 &&
+          r.maxEqualityViolation < 1e-7);
 }
 
 // The candidate map of a solution whose integer variables are all integral: fix them exactly
@@ -33,7 +37,7 @@ struct Candidate {
 };
 
 Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& sep, Fixes fixes,
-                   const solver::Vector& x, const solver::QpOptions& qp) {
+                   const solver::Vector& x, const solver::QpOptions& qp, ActiveFaces* active) {
   Candidate c;
   std::vector<char> fixed(g.numVariables(), 0);
   for (auto& [k, v] : fixes) fixed[k] = 1;
@@ -43,10 +47,11 @@ Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& s
       fixes.emplace_back(k, std::round(x[k]));
     }
   }
-  const solver::QpResult r = solveRelaxation(g, sep, fixes, qp);
+  const solver::QpResult r = solveRelaxation(g, sep, fixes, qp, active);
   if (!feasible(r)) return c;
   c.x = r.x;
-  for (Index k : g.integerVariables) c.x[k] = std::round(c.x[k]);  // exact (already within round-off)
+  for (Index k : g.integerVariables)
+    c.x[k] = std::round(c.x[k]);  // exact (already within round-off)
   // Wedge values of cones follow exactly from the fixes through the elimination; the check
   // below decides validity on the corner coordinates actually written.
   const param::FlipCount flips = param::countFlips(g.cornerUV(c.x));
@@ -73,30 +78,59 @@ bool integerConflict(const GridProblem& g, const Fixes& fixes) {
 }
 
 // Rounds the integer variables of x class by class (cones and feature vertices, iso-values,
-// translations), closest to an integer first, each to the nearest integer that keeps the
-// equalities free of non-integer implied values (else the next nearest), re-solving the
-// relaxation with the inequalities after each class.
-Candidate roundSequential(const GridProblem& g, const std::vector<solver::LinearRow>& sep, solver::Vector x,
-                          const solver::QpOptions& qp) {
+// translations), closest to an integer first, each to the nearest multiple of `step` that keeps
+// the equalities free of non-integer implied values (else the next nearest), re-solving the
+// relaxation with the inequalities after each class. The cone positions and translations obey
+// relations with coefficients such as (I - R90)^-1 = (I + R90) / 2, so rounding one at a time
+// can leave a later variable implied at a half-integer; on the lattice 2Z (step 2) such
+// relations only imply integers, at the price of moving the cones further.
+Candidate roundSequential(const GridProblem& g, const std::vector<solver::LinearRow>& sep,
+                          solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
+                          const std::function<void(const std::string&)>& log, double step) {
   Fixes fixes;
-  std::vector<char> fixed(g.numVariables(), 0);
+  auto roundTo = [step](double v) { return step * std::round(v / step); };
+  // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
+  // it by up to step/2 times their coefficients, so the relaxations of the rounding ask for
+  // that much more on the integers not fixed yet: rounding them then keeps every separator.
+  std::vector<char> isInt(g.numVariables(), 0), isFixed(g.numVariables(), 0);
+  for (Index k : g.integerVariables) isInt[k] = 1;
+  auto withMargin = [&] {
+    std::vector<solver::LinearRow> rows = sep;
+    for (solver::LinearRow& row : rows)
+      for (auto [k, a] : row.terms)
+        if (isInt[k] && !isFixed[k]) row.rhs += 0.5 * step * std::fabs(a);
+    return rows;
+  };
+  if (!sep.empty()) {
+    const solver::QpResult r0 = solveRelaxation(g, withMargin(), fixes, qp, active);
+    if (log)
+      log(std::string("round: separators with rounding margin, relaxation ") +
+          solver::toString(r0.status));
+    if (!feasible(r0)) return {};
+    x = r0.x;
+  }
   for (int cls = 0; cls < 3; ++cls) {
     std::vector<std::pair<double, Index>> order;
     for (size_t i = 0; i < g.integerVariables.size(); ++i) {
       if (g.integerClass[i] != cls) continue;
       const double v = x[g.integerVariables[i]];
-      order.emplace_back(std::fabs(v - std::round(v)), g.integerVariables[i]);
+      order.emplace_back(std::fabs(v - roundTo(v)), g.integerVariables[i]);
     }
     std::sort(order.begin(), order.end());
-    // Fix the whole class at its rounded values; only where that implies a non-integer value
-    // go variable by variable with the alternatives.
-    Fixes trial = fixes;
-    for (auto [d, k] : order) trial.emplace_back(k, std::round(x[k]));
-    if (!integerConflict(g, trial)) {
-      fixes = std::move(trial);
-    } else {
-      for (auto [d, k] : order) {
-        const double v = x[k], nearV = std::round(v), farV = nearV > v ? nearV - 1 : nearV + 1;
+    // Chunks of the class are fixed at once; a chunk that implies a non-integer value is
+    // redone variable by variable (one elimination per trial).
+    for (size_t begin = 0; begin < order.size(); begin += 32) {
+      const size_t end = std::min(order.size(), begin + 32);
+      Fixes trial = fixes;
+      for (size_t i = begin; i < end; ++i)
+        trial.emplace_back(order[i].second, roundTo(x[order[i].second]));
+      if (!integerConflict(g, trial)) {
+        fixes = std::move(trial);
+        continue;
+      }
+      for (size_t i = begin; i < end; ++i) {
+        const Index k = order[i].second;
+        const double v = x[k], nearV = roundTo(v), farV = nearV > v ? nearV - step : nearV + step;
         bool done = false;
         for (double c : {nearV, farV, 2 * nearV - farV, 2 * farV - nearV}) {
           fixes.emplace_back(k, c);
@@ -106,14 +140,24 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
           }
           fixes.pop_back();
         }
-        if (!done) return {};
+        if (!done) {
+          if (log)
+            log("round: class " + std::to_string(cls) + " variable " + std::to_string(k) +
+                ": every nearby value implies a non-integer (step " +
+                std::to_string(static_cast<int>(step)) + ")");
+          return {};
+        }
       }
     }
-    const solver::QpResult r = solveRelaxation(g, sep, fixes, qp);
+    for (auto [k, v] : fixes) isFixed[k] = 1;
+    const solver::QpResult r = solveRelaxation(g, withMargin(), fixes, qp, active);
+    if (log)
+      log("round: class " + std::to_string(cls) + " fixed, relaxation " +
+          solver::toString(r.status));
     if (!feasible(r)) return {};
     x = r.x;
   }
-  return finalize(g, sep, fixes, x, qp);
+  return finalize(g, sep, fixes, x, qp, active);
 }
 
 struct Node {
@@ -123,8 +167,10 @@ struct Node {
 
 }  // namespace
 
-solver::QpResult solveRelaxation(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
-                                 const Fixes& fixes, const solver::QpOptions& qp) {
+solver::QpResult solveRelaxation(const GridProblem& g,
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp,
+                                 ActiveFaces* active) {
   solver::QuadraticProblem p = g.qp;
   for (auto [k, v] : fixes) {
     solver::LinearRow row;
@@ -132,16 +178,49 @@ solver::QpResult solveRelaxation(const GridProblem& g, const std::vector<solver:
     row.rhs = v;
     p.equalities.push_back(std::move(row));
   }
-  p.inequalities = g.orientationRows;
-  p.inequalities.insert(p.inequalities.end(), separators.begin(), separators.end());
-  return solver::solveQp(p, qp);
+  const Index F = static_cast<Index>(g.orientationFaceStart.size()) - 1;
+  auto rowsOf = [&](const std::vector<char>& on) {
+    std::vector<solver::LinearRow> rows = separators;
+    for (Index f = 0; f < F; ++f)
+      if (on[f])
+        rows.insert(rows.end(), g.orientationRows.begin() + g.orientationFaceStart[f],
+                    g.orientationRows.begin() + g.orientationFaceStart[f + 1]);
+    return rows;
+  };
+  if (!active) {
+    p.inequalities = rowsOf(std::vector<char>(F, 1));
+    return solver::solveQp(p, qp);
+  }
+  // Lazy (paper Sec. 3.4): the constraints of the triangles that flipped are added and kept
+  // for later solves; a triangle whose constraints hold cannot flip, so this ends with a
+  // valid configuration, an infeasible subset (then the full set is infeasible too), or after
+  // maxRounds with every triangle constrained.
+  if (static_cast<Index>(active->face.size()) != F) active->face.assign(F, 0);
+  const solver::QpSession session(p, qp);
+  solver::QpResult r;
+  for (int round = 0;; ++round) {
+    const bool all = round >= active->maxRounds;
+    r = session.solve(rowsOf(all ? std::vector<char>(F, 1) : active->face));
+    if (!(r.status == solver::QpStatus::Optimal ||
+          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0)))
+      return r;
+    const param::FlipCount flips = param::countFlips(g.cornerUV(r.x));
+    bool added = false;
+    for (Index f : flips.faces)
+      if (!active->face[f]) active->face[f] = 1, added = true;
+    if (flips.faces.empty() || all) return r;
+    if (!added) {  // constrained triangles flipped only by round-off: constrain every triangle
+      active->maxRounds = round + 1;
+      continue;
+    }
+  }
 }
 
 namespace {
 
 struct SearchResult {
   Candidate best;
-  double bound = 0;       // lower bound on E4 at this scale
+  double bound = 0;  // lower bound on E4 at this scale
   double rootBound = 0;
   std::string stop = "optimal";
   bool rootFeasible = false;
@@ -149,12 +228,14 @@ struct SearchResult {
 };
 
 // Root relaxation, sequential rounding, then depth-first branch and bound within the budget.
-SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& sep, const MiqpOptions& opt,
-                    Index nodeBudget, double timeBudget, MiqpStats& st, Clock::time_point tStart) {
+SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& sep,
+                    const MiqpOptions& opt, Index nodeBudget, double timeBudget, MiqpStats& st,
+                    Clock::time_point tStart) {
   const Clock::time_point t0 = Clock::now();
   SearchResult out;
   const Index n = g.numVariables();
-  const solver::QpResult root = solveRelaxation(g, sep, {}, opt.qp);
+  ActiveFaces active;
+  const solver::QpResult root = solveRelaxation(g, sep, {}, opt.qp, &active);
   ++st.nodes;
   if (!feasible(root)) {
     out.message = std::string("relaxation ") + solver::toString(root.status) + " " + root.message;
@@ -164,7 +245,11 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   out.rootFeasible = true;
   out.rootBound = g.energy(root.x);
   Candidate& best = out.best;
-  best = roundSequential(g, sep, root.x, opt.qp);
+  for (double step : {1.0, 2.0, 4.0}) {
+    best = roundSequential(g, sep, root.x, opt.qp, &active, opt.log, step);
+    if (best.valid) break;
+  }
+  if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
   if (best.valid) ++st.incumbents, st.firstIncumbentSeconds = secondsSince(tStart);
   std::vector<Node> stack{{{}, out.rootBound}};
   bool firstNode = true;
@@ -180,7 +265,8 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     }
     Node node = std::move(stack.back());
     stack.pop_back();
-    const double cutoff = best.valid ? best.objective * (1 - opt.relativeGap) : std::numeric_limits<double>::infinity();
+    const double cutoff = best.valid ? best.objective * (1 - opt.relativeGap)
+                                     : std::numeric_limits<double>::infinity();
     if (node.parentBound >= cutoff) {
       ++st.prunedNodes;
       continue;
@@ -194,7 +280,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
         ++st.infeasibleNodes;
         continue;
       }
-      r = solveRelaxation(g, sep, node.fixes, opt.qp);
+      r = solveRelaxation(g, sep, node.fixes, opt.qp, &active);
       ++st.nodes;
     }
     if (!feasible(r)) {
@@ -223,7 +309,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     }
     std::sort(open.begin(), open.end());
     if (open.empty()) {
-      const Candidate cand = finalize(g, sep, node.fixes, r.x, opt.qp);
+      const Candidate cand = finalize(g, sep, node.fixes, r.x, opt.qp, &active);
       ++st.nodes;
       if (cand.valid && (!best.valid || cand.objective < best.objective)) {
         best = cand;
@@ -257,15 +343,19 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   double openBound = std::numeric_limits<double>::infinity();
   for (const Node& node : stack) openBound = std::min(openBound, node.parentBound);
   if (best.valid) {
-    out.bound = std::max(out.rootBound, std::min(openBound, best.objective * (stack.empty() ? 1 - opt.relativeGap : 1)));
-    out.bound = std::min(out.bound, best.objective);
+    out.bound =
+        std::max(out.rootBound,
+                 std::min(openBound, best.objective * (stack.empty() ? 1 - opt.relativeGap : 1)));
+    out.bound =
+        std::max(0.0, std::min(out.bound, best.objective));  // E4 >= 0; round-off can dip below
   }
   return out;
 }
 
 }  // namespace
 
-IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus, const std::vector<solver::LinearRow>& sep,
+IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
+                                   const std::vector<solver::LinearRow>& sep,
                                    const MiqpOptions& opt) {
   const Clock::time_point t0 = Clock::now();
   IntegerGridMap out;
@@ -273,17 +363,42 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus, const st
   st.separatorRows = static_cast<Index>(sep.size());
   // Scale 1 is the requested size; when it has no valid integer point within the budget,
   // the primal heuristic goes to s = 2^(k/2) (twice the quads per step) with a smaller budget.
+  double area = 0;  // parametric area of M_- at scale 1: about the number of quads
+  for (Index f = 0; f < minus.numFaces(); ++f) {
+    const Vec2 *c = &minus.mesh.uv[3 * f], e1 = c[1] - c[0], e2 = c[2] - c[0];
+    area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+  }
   for (int k = 0; k <= 2 * opt.maxScaleDoublings; ++k) {
     GridProblemOptions po = opt.problem;
     po.scale = opt.problem.scale * std::pow(2.0, 0.5 * k);
+    if (area * po.scale * po.scale > opt.maxQuads) {
+      out.message += (out.message.empty() ? "" : "; ") +
+                     std::string("a valid map would need more than ") +
+                     std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
+                     std::to_string(po.scale) + ")";
+      break;
+    }
+    if (k > 0 && secondsSince(t0) > 3 * opt.timeLimit) {
+      out.message += (out.message.empty() ? "" : "; ") +
+                     std::string("time limit of the primal heuristic at scale ") +
+                     std::to_string(po.scale);
+      break;
+    }
     GridProblem g = buildGridProblem(minus, po);
     if (k == 0) {
       st.integerVariables = static_cast<Index>(g.integerVariables.size());
       st.orientationRows = static_cast<Index>(g.orientationRows.size());
     }
     const Index nodes = k == 0 ? opt.nodeLimit : opt.scaledNodeLimit;
-    const double time = k == 0 ? opt.timeLimit : std::max(1.0, 0.25 * opt.timeLimit);
+    const double time = k == 0 ? opt.timeLimit : std::max(1.0, 0.1 * opt.timeLimit);
     SearchResult r = search(g, sep, opt, nodes, time, st, t0);
+    if (opt.log) {
+      char line[200];
+      std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far", po.scale,
+                    r.stop.c_str(), r.best.valid ? "valid" : "no valid map", secondsSince(t0),
+                    static_cast<int>(st.nodes));
+      opt.log(line);
+    }
     if (k == 0) st.rootBound = r.rootBound;
     if (!r.best.valid) {
       if (k == 0) out.message = r.message;
@@ -301,9 +416,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus, const st
   if (out.valid) {
     out.cornerUV = out.problem.cornerUV(out.x);
     out.gap = out.objective > 0 ? std::max(0.0, (out.objective - out.bound) / out.objective) : 0;
-  } else {
-    out.message += (out.message.empty() ? "" : "; ") + std::string("no valid integer map up to scale 2^") +
-                   std::to_string(opt.maxScaleDoublings);
+  } else if (out.message.empty()) {
+    out.message = "no valid integer map up to scale 2^" + std::to_string(opt.maxScaleDoublings);
   }
   st.seconds = secondsSince(t0);
   return out;

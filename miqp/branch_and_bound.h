@@ -12,6 +12,7 @@
 // integer by at most 1/2 while every triangle is s times larger, so this terminates. The
 // result is never an invalid map: it is the best incumbent found, with its gap to the bound.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,17 +22,22 @@ namespace rmiq::miqp {
 
 struct MiqpOptions {
   GridProblemOptions problem;
-  double timeLimit = 30;         // seconds for the search after the first incumbent at scale 1
-  Index nodeLimit = 1000;        // QP relaxations solved by the search at the requested size
-  Index scaledNodeLimit = 100;   // ... and at each larger scale of the primal heuristic
-  double relativeGap = 0.02;     // stop when (incumbent - bound) / incumbent is below this
-  double batchFraction = 0.25;    // dive: round this fraction of the open variables of a class together
+  double timeLimit = 30;        // seconds for the search after the first incumbent at scale 1
+  Index nodeLimit = 1000;       // QP relaxations solved by the search at the requested size
+  Index scaledNodeLimit = 100;  // ... and at each larger scale of the primal heuristic
+  double relativeGap = 0.02;    // stop when (incumbent - bound) / incumbent is below this
+  double batchFraction =
+      0.25;  // dive: round this fraction of the open variables of a class together
   double batchMaxDistance = 0.3;  // ... those at most this far from an integer
-  int maxScaleDoublings = 10;    // primal heuristic: s = 2^k, k <= this
-  bool search = true;            // false: primal heuristic only (QuadCover-like rounding, kept valid by scaling)
+  int maxScaleDoublings = 10;
+  double maxQuads = 3e6;  // the heuristic stops (no valid map) before a scale needing more quads //
+                          // primal heuristic: s = 2^k, k <= this
+  std::function<void(const std::string&)>
+      log;  // optional: one line per event of the search (rmiq -v)
+  bool search =
+      true;  // false: primal heuristic only (QuadCover-like rounding, kept valid by scaling)
   solver::QpOptions qp = [] {
     solver::QpOptions o;
-    o.maxDenseLowRank = 0;  // many inequalities: the sparse interior-point path is faster
     o.tolerance = 1e-9;
     return o;
   }();
@@ -40,20 +46,20 @@ struct MiqpOptions {
 struct MiqpStats {
   Index nodes = 0, infeasibleNodes = 0, prunedNodes = 0, incumbents = 0;
   Index integerVariables = 0, orientationRows = 0, separatorRows = 0;
-  double rootBound = 0;       // E4 of the relaxation at scale 1
+  double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
   int scaleSteps = 0;         // 2^(k/2) is the scale of the result (1 = the requested size)
   std::string stop = "none";  // optimal | gap | node_limit | time_limit | heuristic
 };
 
 struct IntegerGridMap {
-  GridProblem problem;          // at the scale of the result
+  GridProblem problem;  // at the scale of the result
   solver::Vector x;
-  std::vector<Vec2> cornerUV;   // per corner of M_-, integer-grid map (consistent charts)
-  double objective = 0;         // E4 of the result (in its scale)
-  double bound = 0;             // lower bound on E4 at that scale (root relaxation or best open node)
-  double gap = 0;               // (objective - bound) / objective
-  bool valid = false;           // all integers integral and no flipped or degenerate triangle (exact)
+  std::vector<Vec2> cornerUV;  // per corner of M_-, integer-grid map (consistent charts)
+  double objective = 0;        // E4 of the result (in its scale)
+  double bound = 0;    // lower bound on E4 at that scale (root relaxation or best open node)
+  double gap = 0;      // (objective - bound) / objective
+  bool valid = false;  // all integers integral and no flipped or degenerate triangle (exact)
   MiqpStats stats;
   std::string message;
 };
@@ -61,10 +67,21 @@ struct IntegerGridMap {
 // `separators`: extra inequalities (stage 5) in the variables of buildGridProblem(minus, ...),
 // which do not depend on the scale.
 IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
-                                   const std::vector<solver::LinearRow>& separators, const MiqpOptions& options = {});
+                                   const std::vector<solver::LinearRow>& separators,
+                                   const MiqpOptions& options = {});
 
-// The QP relaxation of (P2) with some variables fixed (x_k = value) at the problem's scale.
-solver::QpResult solveRelaxation(const GridProblem& problem, const std::vector<solver::LinearRow>& separators,
-                                 const std::vector<std::pair<Index, double>>& fixes, const solver::QpOptions& qp);
+// The orientation constraints in force for the lazy relaxations of one search: the faces
+// whose rows are included (grows as triangles flip; shared by all nodes).
+struct ActiveFaces {
+  std::vector<char> face;
+  int maxRounds = 12;  // then every triangle is constrained
+};
+
+// The QP relaxation of (P2) with some variables fixed (x_k = value) at the problem's scale:
+// all orientation constraints (active == nullptr) or lazily those of `active`.
+solver::QpResult solveRelaxation(const GridProblem& problem,
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const std::vector<std::pair<Index, double>>& fixes,
+                                 const solver::QpOptions& qp, ActiveFaces* active = nullptr);
 
 }  // namespace rmiq::miqp

@@ -13,9 +13,15 @@ namespace {
 using decimate::Rigid;
 using decimate::rot90;
 
-inline Index faceOf(Index h) { return h / 3; }
-inline Index cornerFrom(Index h) { return h; }                           // corner of from(h) in face(h)
-inline Index cornerTo(Index h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }  // corner of to(h) in face(h)
+inline Index faceOf(Index h) {
+  return h / 3;
+}
+inline Index cornerFrom(Index h) {
+  return h;
+}  // corner of from(h) in face(h)
+inline Index cornerTo(Index h) {
+  return 3 * (h / 3) + (h % 3 + 1) % 3;
+}  // corner of to(h) in face(h)
 
 void addTerm(solver::LinearRow& row, Index var, double a) {
   if (a != 0) row.terms.emplace_back(var, a);
@@ -27,7 +33,9 @@ std::array<double, 2> rotatedRow(int r, int k) {
   return {k == 0 ? eu.x() : eu.y(), k == 0 ? ev.x() : ev.y()};
 }
 
-bool nearIdentity(const Rigid& t, double tol) { return t.r == 0 && t.t.lpNorm<Eigen::Infinity>() <= tol; }
+bool nearIdentity(const Rigid& t, double tol) {
+  return t.r == 0 && t.t.lpNorm<Eigen::Infinity>() <= tol;
+}
 bool nearEqual(const Rigid& a, const Rigid& b, double tol) {
   return a.r == b.r && (a.t - b.t).lpNorm<Eigen::Infinity>() <= tol;
 }
@@ -47,7 +55,9 @@ std::vector<Vec2> GridProblem::cornerUV(const solver::Vector& x) const {
   return uv;
 }
 
-double GridProblem::energy(const solver::Vector& x) const { return solver::objective(qp, x) + energyConstant; }
+double GridProblem::energy(const solver::Vector& x) const {
+  return solver::objective(qp, x) + energyConstant;
+}
 
 LinearVec2 GridProblem::pathExpression(Index corner, const std::vector<Index>& crossed) const {
   // Start with the corner's own wedge, then apply the inverse transitions from the last crossing
@@ -123,7 +133,8 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
     std::vector<Index> degree(V, 0);
     for (Index h = 0; h < H; ++h)
       if (cut[h] && h < opp[h]) {
-        for (Index x : {faces[h / 3][h % 3], vertexAtCorner(cornerTo(h))}) cutAtVertex[x].push_back(h), ++degree[x];
+        for (Index x : {faces[h / 3][h % 3], vertexAtCorner(cornerTo(h))})
+          cutAtVertex[x].push_back(h), ++degree[x];
       }
     std::vector<Index> leaves;
     for (Index x = 0; x < V; ++x)
@@ -170,7 +181,8 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   }
   std::vector<Vec2> uv0(H);  // consistent charts, unscaled
   for (Index c = 0; c < H; ++c) uv0[c] = g.chartChange[c / 3](minus.mesh.uv[c]);
-  for (Index f = 0; f < F; ++f) extent = std::max(extent, g.chartChange[f].t.lpNorm<Eigen::Infinity>());
+  for (Index f = 0; f < F; ++f)
+    extent = std::max(extent, g.chartChange[f].t.lpNorm<Eigen::Infinity>());
   const double tol = opt.identityTolerance * extent;
 
   // ---- inner edges and wedges ----
@@ -179,8 +191,11 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   for (Index h = 0; h < H; ++h) {
     const Index o = opp[h];
     if (o == kInvalid) continue;
-    consistent[h] = g.chartChange[faceOf(o)].after(minus.transition[h]).after(g.chartChange[faceOf(h)].inverse());
-    if (!cut[h] && !nearIdentity(consistent[h], tol)) cut[h] = cut[o] = 1;  // not expected: keep it a cut
+    consistent[h] = g.chartChange[faceOf(o)]
+                        .after(minus.transition[h])
+                        .after(g.chartChange[faceOf(h)].inverse());
+    if (!cut[h] && !nearIdentity(consistent[h], tol))
+      cut[h] = cut[o] = 1;  // not expected: keep it a cut
   }
   for (Index h = 0; h < H; ++h) {
     const Index o = opp[h];
@@ -205,13 +220,16 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   std::vector<char> boundaryVertex(V, 0);
   std::vector<Index> cutDegree(V, 0);
   for (Index h = 0; h < H; ++h) {
-    if (opp[h] == kInvalid) boundaryVertex[faces[h / 3][h % 3]] = boundaryVertex[vertexAtCorner(cornerTo(h))] = 1;
-    if (cut[h] && h < opp[h]) ++cutDegree[faces[h / 3][h % 3]], ++cutDegree[vertexAtCorner(cornerTo(h))];
+    if (opp[h] == kInvalid)
+      boundaryVertex[faces[h / 3][h % 3]] = boundaryVertex[vertexAtCorner(cornerTo(h))] = 1;
+    if (cut[h] && h < opp[h])
+      ++cutDegree[faces[h / 3][h % 3]], ++cutDegree[vertexAtCorner(cornerTo(h))];
   }
   std::vector<Index> edgeIds;  // canonical cut halfedges (h < opp)
   std::vector<Index> edgeIdOf(H, kInvalid);
   for (Index h = 0; h < H; ++h)
-    if (cut[h] && h < opp[h]) edgeIdOf[h] = edgeIdOf[opp[h]] = static_cast<Index>(edgeIds.size()), edgeIds.push_back(h);
+    if (cut[h] && h < opp[h])
+      edgeIdOf[h] = edgeIdOf[opp[h]] = static_cast<Index>(edgeIds.size()), edgeIds.push_back(h);
   g.cutEdges = static_cast<Index>(edgeIds.size());
   std::vector<std::vector<Index>> cutAt(V);
   for (Index e = 0; e < static_cast<Index>(edgeIds.size()); ++e) {
@@ -273,7 +291,8 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
     const Index a = g.halfedgeArc[h];
     const int r = g.arcRotation[a];
     // forward: wedge on opp side = R p + t; backward: the other way round.
-    const Index corners2[2][2] = {{cornerFrom(h), cornerTo(opp[h])}, {cornerTo(h), cornerFrom(opp[h])}};
+    const Index corners2[2][2] = {{cornerFrom(h), cornerTo(opp[h])},
+                                  {cornerTo(h), cornerFrom(opp[h])}};
     for (const auto& pair : corners2) {
       Index src = g.cornerWedge[pair[0]], dst = g.cornerWedge[pair[1]];
       if (!g.arcForward[h]) std::swap(src, dst);
@@ -296,7 +315,8 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
     const Vec2 d = uv0[cornerTo(h)] - uv0[cornerFrom(h)];
     const int k = std::fabs(d.x()) < std::fabs(d.y()) ? 0 : 1;  // the constant coordinate
     // A feature the relaxed stage had to release (not on an iso-line) stays free.
-    if (std::fabs(d[k]) > opt.featureAxisTolerance * std::max(std::fabs(d[1 - k]), 1e-300)) continue;
+    if (std::fabs(d[k]) > opt.featureAxisTolerance * std::max(std::fabs(d[1 - k]), 1e-300))
+      continue;
     const Index va = 2 * g.cornerWedge[cornerFrom(h)] + k, vb = 2 * g.cornerWedge[cornerTo(h)] + k;
     if (va == vb) continue;
     solver::LinearRow row;
@@ -315,7 +335,8 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
     g.domainX[g.u(g.cornerWedge[c])] = g.domainUV[c].x();
     g.domainX[g.v(g.cornerWedge[c])] = g.domainUV[c].y();
   }
-  for (Index a = 0; a < g.numArcs; ++a) g.domainX[g.tu(a)] = g.arcTranslation[a].x(), g.domainX[g.tv(a)] = g.arcTranslation[a].y();
+  for (Index a = 0; a < g.numArcs; ++a)
+    g.domainX[g.tu(a)] = g.arcTranslation[a].x(), g.domainX[g.tv(a)] = g.arcTranslation[a].y();
 
   // ---- integer variables ----
   std::vector<int> cls(n, -1);
@@ -323,9 +344,11 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   for (Index w = 0; w < g.numWedges; ++w)
     if (firstWedge[g.wedgeVertex[w]] == kInvalid) firstWedge[g.wedgeVertex[w]] = w;
   for (Index x = 0; x < V; ++x)
-    if ((minus.cone[x] || minus.feature[x]) && firstWedge[x] != kInvalid) cls[g.u(firstWedge[x])] = cls[g.v(firstWedge[x])] = 0;
+    if ((minus.cone[x] || minus.feature[x]) && firstWedge[x] != kInvalid)
+      cls[g.u(firstWedge[x])] = cls[g.v(firstWedge[x])] = 0;
   {
-    std::vector<char> classTaken(n, 0);  // iso class already represented (by a vertex or a line variable)
+    std::vector<char> classTaken(
+        n, 0);  // iso class already represented (by a vertex or a line variable)
     for (Index k = 0; k < 2 * g.numWedges; ++k)
       if (cls[k] == 0 && onFeatureLine[k]) classTaken[isoClass.find(k)] = 1;
     for (Index k = 0; k < 2 * g.numWedges; ++k) {
@@ -353,13 +376,16 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
       for (Index w = 0; w < g.numWedges; ++w) {
         const Index comp = wedgeComponent[w];
         if (anchored[comp]) continue;
-        const bool intU = cls[g.u(w)] == 0 || onFeatureLine[g.u(w)], intV = cls[g.v(w)] == 0 || onFeatureLine[g.v(w)];
-        if (pass == 0 && !(cls[g.u(w)] == 0)) continue;          // a cone or feature vertex
-        if (pass == 1 && !(intU || intV)) continue;               // a feature line
+        const bool intU = cls[g.u(w)] == 0 || onFeatureLine[g.u(w)],
+                   intV = cls[g.v(w)] == 0 || onFeatureLine[g.v(w)];
+        if (pass == 0 && !(cls[g.u(w)] == 0)) continue;  // a cone or feature vertex
+        if (pass == 1 && !(intU || intV)) continue;      // a feature line
         anchored[comp] = 1;
         const double du = g.domainX[g.u(w)], dv = g.domainX[g.v(w)];
-        anchor(g.u(w), intU ? std::round(du) : du);
-        anchor(g.v(w), intV ? std::round(dv) : dv);
+        // multiples of 4: consistent with rounding on the lattices Z, 2Z and 4Z
+        // (branch_and_bound.cpp)
+        anchor(g.u(w), intU ? 4 * std::round(du / 4) : du);
+        anchor(g.v(w), intV ? 4 * std::round(dv / 4) : dv);
       }
   }
 
@@ -367,6 +393,7 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   std::vector<Eigen::Triplet<double>> trip;
   g.qp.c = solver::Vector::Zero(n);
   const double alpha = opt.alpha;
+  g.orientationFaceStart.assign(F + 1, -1);
   for (Index f = 0; f < F; ++f) {
     const Vec2 d[3] = {g.domainUV[3 * f], g.domainUV[3 * f + 1], g.domainUV[3 * f + 2]};
     const Vec2 e1 = d[1] - d[0], e2 = d[2] - d[0];
@@ -379,28 +406,35 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
       grad[i] = Vec2(-e.y(), e.x()) / twoA;
     }
     Index cu[3], cv[3];
-    for (int i = 0; i < 3; ++i) cu[i] = g.u(g.cornerWedge[3 * f + i]), cv[i] = g.v(g.cornerWedge[3 * f + i]);
+    for (int i = 0; i < 3; ++i)
+      cu[i] = g.u(g.cornerWedge[3 * f + i]), cv[i] = g.v(g.cornerWedge[3 * f + i]);
     // four terms w (a.x - b)^2: du/dx - 1, dv/dy - 1 (weight alpha), du/dy, dv/dx (1 - alpha)
     const struct {
       const Index* var;
       int axis;
       double target, weight;
-    } terms[4] = {{cu, 0, 1.0, alpha}, {cv, 1, 1.0, alpha}, {cu, 1, 0.0, 1 - alpha}, {cv, 0, 0.0, 1 - alpha}};
+    } terms[4] = {
+        {cu, 0, 1.0, alpha}, {cv, 1, 1.0, alpha}, {cu, 1, 0.0, 1 - alpha}, {cv, 0, 0.0, 1 - alpha}};
     for (const auto& t : terms) {
       const double w = area * t.weight;
       for (int i = 0; i < 3; ++i) {
         const double ai = grad[i][t.axis];
         g.qp.c[t.var[i]] += -2 * w * t.target * ai;
-        for (int j = 0; j < 3; ++j) trip.emplace_back(t.var[i], t.var[j], 2 * w * ai * grad[j][t.axis]);
+        for (int j = 0; j < 3; ++j)
+          trip.emplace_back(t.var[i], t.var[j], 2 * w * ai * grad[j][t.axis]);
       }
       g.energyConstant += w * t.target * t.target;
     }
     // ---- orientation constraints (4) with M_- as the reference shape ----
-    const param::TriangleConstraints tc =
-        param::orientationConstraints({d[0], d[1], d[2]}, {cu[0], cu[1], cu[2]}, {cv[0], cv[1], cv[2]}, opt.orientation);
+    const param::TriangleConstraints tc = param::orientationConstraints(
+        {d[0], d[1], d[2]}, {cu[0], cu[1], cu[2]}, {cv[0], cv[1], cv[2]}, opt.orientation);
     g.virtualSplits += tc.virtuallySplit;
+    g.orientationFaceStart[f] = static_cast<Index>(g.orientationRows.size());
     g.orientationRows.insert(g.orientationRows.end(), tc.rows.begin(), tc.rows.end());
   }
+  g.orientationFaceStart[F] = static_cast<Index>(g.orientationRows.size());
+  for (Index f = F - 1; f >= 0; --f)  // faces skipped above (never in practice) get empty ranges
+    if (g.orientationFaceStart[f] < 0) g.orientationFaceStart[f] = g.orientationFaceStart[f + 1];
   g.qp.Q.resize(n, n);
   g.qp.Q.setFromTriplets(trip.begin(), trip.end());
   return g;

@@ -23,11 +23,13 @@
 namespace rmiq::miqp {
 
 struct GridProblemOptions {
-  double alpha = 0.5;   // anisotropy of E4 (as in E2)
-  double scale = 1.0;   // domain scale: the map aims at scale x the requested grid density
+  double alpha = 0.5;  // anisotropy of E4 (as in E2)
+  double scale = 1.0;  // domain scale: the map aims at scale x the requested grid density
   param::OrientationOptions orientation;
-  double featureAxisTolerance = 1e-6;  // a feature edge is on an iso-line if its minor uv extent is below this x the major
-  double identityTolerance = 1e-9;  // a transition closer than this (relative) to the identity is an inner edge
+  double featureAxisTolerance =
+      1e-6;  // a feature edge is on an iso-line if its minor uv extent is below this x the major
+  double identityTolerance =
+      1e-9;  // a transition closer than this (relative) to the identity is an inner edge
 };
 
 // One 2D quantity as linear expressions of the variables: (u-row, v-row), rhs = constant part.
@@ -53,15 +55,16 @@ struct GridProblem {
   //   p -> R90^{arcRotation} p + t_arc  (arcForward) or its inverse.
   std::vector<Index> halfedgeArc;
   std::vector<char> arcForward;
-  std::vector<int> arcRotation;              // per arc
-  std::vector<Vec2> arcTranslation;          // per arc: the value in M_- (x scale)
+  std::vector<int> arcRotation;      // per arc
+  std::vector<Vec2> arcTranslation;  // per arc: the value in M_- (x scale)
 
-  solver::QuadraticProblem qp;               // E4 + equalities (transitions, features, anchors)
+  solver::QuadraticProblem qp;  // E4 + equalities (transitions, features, anchors)
   std::vector<solver::LinearRow> orientationRows;  // (4) of every triangle, >= form
-  std::vector<Index> integerVariables;       // ascending
-  std::vector<int> integerClass;             // 0 cone / feature vertex, 1 feature iso-value, 2 translation
-  solver::Vector domainX;                    // the variables of M_- itself (x scale): E4 = 0 there
-  double energyConstant = 0;                 // E4 = 1/2 x'Qx + c'x + energyConstant
+  std::vector<Index> orientationFaceStart;         // rows of face f: [start[f], start[f+1])
+  std::vector<Index> integerVariables;             // ascending
+  std::vector<int> integerClass;  // 0 cone / feature vertex, 1 feature iso-value, 2 translation
+  solver::Vector domainX;         // the variables of M_- itself (x scale): E4 = 0 there
+  double energyConstant = 0;      // E4 = 1/2 x'Qx + c'x + energyConstant
   Index cutEdges = 0, virtualSplits = 0, featureEdges = 0;
 
   // The transition of halfedge h under solution x.
@@ -75,6 +78,7 @@ struct GridProblem {
   LinearVec2 pathExpression(Index corner, const std::vector<Index>& crossed) const;
 };
 
-GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProblemOptions& options = {});
+GridProblem buildGridProblem(const decimate::DecimatedMap& minus,
+                             const GridProblemOptions& options = {});
 
 }  // namespace rmiq::miqp

@@ -6,14 +6,17 @@
 
 namespace rmiq::miqp {
 
-separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const GridProblem& g, const solver::Vector& x) {
+separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const GridProblem& g,
+                                    const solver::Vector& x) {
   separate::SeamlessMesh s;
   s.faces = minus.mesh.mesh.faces;
   s.uv = g.cornerUV(x);
   s.opposite = minus.opposite;
   s.transition.resize(s.opposite.size());
-  for (size_t h = 0; h < s.opposite.size(); ++h) s.transition[h] = g.transition(static_cast<Index>(h), x);
-  s.cone = minus.cone;
+  for (size_t h = 0; h < s.opposite.size(); ++h)
+    s.transition[h] = g.transition(static_cast<Index>(h), x);
+  s.cone =
+      minus.singular;  // feature corners are snapped to integer points like cones (paper Sec. 3.4)
   return s;
 }
 
@@ -37,7 +40,8 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
     for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
     s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
     s.row.rhs = 1.0;
-    s.key = std::to_string(std::min(p.coneA, p.coneB)) + ":" + std::to_string(std::max(p.coneA, p.coneB)) + ":" +
+    s.key = std::to_string(std::min(p.coneA, p.coneB)) + ":" +
+            std::to_string(std::max(p.coneA, p.coneB)) + ":" +
             std::to_string(std::lround(p.length * 1e6));
     out.push_back(std::move(s));
   }
@@ -49,8 +53,9 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
   SeparatorStage st;
   std::set<std::string> seen;
   size_t before = 0;  // rows of the earlier rounds
+  ActiveFaces active;
   for (int round = 0; round <= opt.maxRounds; ++round) {
-    const solver::QpResult r = solveRelaxation(g, st.rows, {}, qp);
+    const solver::QpResult r = solveRelaxation(g, st.rows, {}, qp, &active);
     if (r.status != solver::QpStatus::Optimal) {
       st.relaxationFeasible = false;
       st.rows.resize(before);  // the last round's separators made it infeasible: drop them

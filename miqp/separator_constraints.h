@@ -32,7 +32,8 @@ struct SeparatorStage {
   std::vector<solver::LinearRow> rows;
   Index pairs = 0;
   int rounds = 0;
-  bool relaxationFeasible = true;  // false: the last relaxation failed (the rows of that round are dropped)
+  bool relaxationFeasible =
+      true;  // false: the last relaxation failed (the rows of that round are dropped)
 };
 // Solve the relaxation, add separators for the close pairs, re-solve, until no new pair.
 SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const GridProblem& problem,

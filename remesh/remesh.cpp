@@ -35,7 +35,9 @@ class Timer {
 double surfaceArea(const TriMesh& m) {
   double a = 0;
   for (const auto& f : m.faces)
-    a += 0.5 * (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
+    a +=
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
   return a;
 }
 
@@ -60,18 +62,20 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   const Connectivity conn(mesh);
 
   // ---- stages 1-2: features, cross field, cones, cut graph ----
-  const field::FeatureGraph features =
-      timer.run("features", [&] { return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges); });
+  const field::FeatureGraph features = timer.run("features", [&] {
+    return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
+  });
   const field::CrossField cross = timer.run("field", [&] {
     return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
                                  : field::crossFieldFromDirections(mesh, opt.userField);
   });
-  const field::Singularities sing =
-      timer.run("cones", [&] { return field::computeMatchingsAndCones(mesh, conn, features, cross); });
+  const field::Singularities sing = timer.run(
+      "cones", [&] { return field::computeMatchingsAndCones(mesh, conn, features, cross); });
   const field::ChartLayout layout =
       timer.run("cut", [&] { return field::buildCutGraph(mesh, conn, features, sing, opt.cut); });
   const std::vector<std::string> problems = field::checkChartLayout(mesh, conn, sing, layout);
-  if (!problems.empty()) throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
+  if (!problems.empty())
+    throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
   st.cones = static_cast<Index>(sing.cones.size());
   st.featureVertices = static_cast<Index>(sing.featureVertices.size());
   st.featureEdges = static_cast<Index>(features.edges.size());
@@ -80,13 +84,16 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   param::RelaxedOptions ro = opt.relaxed;
   ro.sizing = opt.sizing;
   const double area = surfaceArea(mesh);
-  if (opt.targetQuads > 0) ro.sizing.edgeLength = std::sqrt(area / opt.targetQuads), ro.sizing.vertexSizing.clear();
+  if (opt.targetQuads > 0)
+    ro.sizing.edgeLength = std::sqrt(area / opt.targetQuads), ro.sizing.vertexSizing.clear();
   ro.energy.alpha = opt.alpha;
   ro.orientationConstraints = true;
-  const param::RelaxedMap relaxed = timer.run(
-      "relaxed", [&] { return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro); });
+  const param::RelaxedMap relaxed = timer.run("relaxed", [&] {
+    return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro);
+  });
   if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
-    throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") + solver::toString(relaxed.status) + ", " +
+    throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") +
+                                              solver::toString(relaxed.status) + ", " +
                                               std::to_string(relaxed.flips.faces.size()) +
                                               " flipped triangles: " + relaxed.message);
   st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
@@ -99,12 +106,13 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   }
 
   // ---- stage 4: decimation ----
-  const decimate::DecimatedMap minus =
-      timer.run("decimate", [&] { return decimate::decimate(relaxed, conn, features, sing, opt.decimate); });
+  const decimate::DecimatedMap minus = timer.run(
+      "decimate", [&] { return decimate::decimate(relaxed, conn, features, sing, opt.decimate); });
   st.decimatedVertices = minus.numVertices(), st.decimatedFaces = minus.numFaces();
   st.integerCriticalSplits = minus.stats.integerCriticalSplits;
   if (minus.stats.flippedOrDegenerate != 0)
-    throw Error(ErrorCode::Internal, "decimation produced " + std::to_string(minus.stats.flippedOrDegenerate) +
+    throw Error(ErrorCode::Internal, "decimation produced " +
+                                         std::to_string(minus.stats.flippedOrDegenerate) +
                                          " flipped triangles");
 
   // ---- stage 5: separators ----
@@ -152,7 +160,8 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
         const extract::SurfacePoint& p = ex.vertexLocation[v];
         const decimate::RelaxedPoint q = decimate::locateOnInput(minus, p.face, p.bary);
         if (!q.ok) ++st.placementWalkFailures;
-        out.quads.positions[v] = q.position;  // clamped into the last triangle of the walk when it failed
+        out.quads.positions[v] =
+            q.position;  // clamped into the last triangle of the walk when it failed
       }
       return 0;
     });
@@ -161,14 +170,18 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
-    out.quadCheck = timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &mesh, qo); });
+    out.quadCheck =
+        timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &mesh, qo); });
     st.achievedEdgeLength = meanEdgeLength(out.quads);
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();
     if (!out.mapCheck.valid) out.message += "integer-grid map invalid; ";
-    if (!ex.stats.complete()) out.message += std::to_string(ex.stats.unclosedFaces) + " unclosed faces; ";
+    if (!ex.stats.complete())
+      out.message += std::to_string(ex.stats.unclosedFaces) + " unclosed faces; ";
     for (const std::string& r : out.quadCheck.reasons) out.message += r + "; ";
     if (out.valid || !out.mapCheck.valid) break;
+    if (static_cast<double>(out.quads.numFaces()) * 2 > opt.miqp.maxQuads)
+      break;  // refining would exceed the quad budget
     mo.problem.scale = out.integer.problem.scale * std::sqrt(2.0);
   }
   out.integer.problem = {};  // large, not needed by callers

@@ -32,22 +32,23 @@ struct RemeshOptions {
   // them with sqrt(area / targetQuads).
   param::SizingOptions sizing;
   double targetQuads = 0;
-  double alpha = 0.5;                     // anisotropy of E2 and E4
-  field::FeatureOptions features;         // sharp-edge detection (angle, noise filter)
+  double alpha = 0.5;                                  // anisotropy of E2 and E4
+  field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
-  std::vector<Vec3> userField;            // optional: one direction per face replaces the smooth cross field
+  std::vector<Vec3> userField;  // optional: one direction per face replaces the smooth cross field
   field::CrossFieldOptions field;
   field::CutGraphOptions cut;
-  param::RelaxedOptions relaxed;          // sizing and alpha are taken from above
-  decimate::DecimateOptions decimate;     // ablations: collapses = false, splitIntegerCritical = false
-  bool separators = true;                 // stage 5 (ablation: false)
+  param::RelaxedOptions relaxed;       // sizing and alpha are taken from above
+  decimate::DecimateOptions decimate;  // ablations: collapses = false, splitIntegerCritical = false
+  bool separators = true;              // stage 5 (ablation: false)
   separate::SeparatorOptions separatorSearch;
-  int maxSeparatorRounds = 8;             // re-solve and search again while new close pairs appear
+  int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
   miqp::MiqpOptions miqp;
-  int maxRefinementAttempts = 6;          // re-solve at sqrt 2 x the density while the quads fold on the surface
+  int maxRefinementAttempts =
+      6;  // re-solve at sqrt 2 x the density while the quads fold on the surface
   extract::ExtractOptions extract;
-  verify::QuadCheckOptions check;         // stage 9 (distances sampled with check.samples)
-  std::uint64_t seed = 1;                 // only where randomness enters (sampling in the check)
+  verify::QuadCheckOptions check;  // stage 9 (distances sampled with check.samples)
+  std::uint64_t seed = 1;          // only where randomness enters (sampling in the check)
   // Called after every stage with its name and seconds (progress lines of the command line).
   std::function<void(const std::string& stage, double seconds)> onStage;
 };
@@ -57,27 +58,27 @@ struct RemeshStats {
   Index cones = 0, featureVertices = 0, featureEdges = 0;
   Index relaxedFlipsUnconstrained = 0, relaxedOrientationRows = 0;
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
-  Index separators = 0;                   // separator inequalities added
+  Index separators = 0;  // separator inequalities added
   int separatorRounds = 0;
-  double requestedEdgeLength = 0;         // world units
-  double achievedEdgeLength = 0;          // mean quad edge length
-  double requestedQuads = 0;              // area / h^2
-  Index placementWalkFailures = 0;        // quad vertices whose walk to the input surface ended early
-  int attempts = 0;                       // stage 6-9 runs (more than 1: the quads folded on the surface)
-  double scale = 1;                       // 2^k of the primal heuristic (1 = the requested size)
+  double requestedEdgeLength = 0;   // world units
+  double achievedEdgeLength = 0;    // mean quad edge length
+  double requestedQuads = 0;        // area / h^2
+  Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
+  int attempts = 0;                 // stage 6-9 runs (more than 1: the quads folded on the surface)
+  double scale = 1;                 // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 
 struct RemeshResult {
-  PolyMesh quads;                          // vertices on the input surface
-  ParamMesh integerMap;                    // M_int: M_- with its integer-grid map (corner uv)
+  PolyMesh quads;        // vertices on the input surface
+  ParamMesh integerMap;  // M_int: M_- with its integer-grid map (corner uv)
   verify::QuadCheckReport quadCheck;
   verify::MapCheckReport mapCheck;
   extract::ExtractStats extractStats;
-  miqp::IntegerGridMap integer;            // objective, bound, gap, search statistics (problem cleared)
+  miqp::IntegerGridMap integer;  // objective, bound, gap, search statistics (problem cleared)
   RemeshStats stats;
-  bool valid = false;                      // quad mesh and map verified
-  std::string message;                     // why not, when !valid
+  bool valid = false;   // quad mesh and map verified
+  std::string message;  // why not, when !valid
 };
 
 // `mesh` must be a valid manifold oriented triangle mesh (mesh/prepare.h).

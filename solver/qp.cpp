@@ -156,8 +156,9 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   SparseCholesky chol;
   const QpOptions& opt = session.opt;
   // Low-rank path (Woodbury): Z = H^-1 C^T, K = C Z; then every Newton system is k x k.
-  const bool lowRank =
-      allowLowRank && static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
+  // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
+  const bool lowRank = allowLowRank && C.rows() <= T.cols() &&
+                       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   Eigen::MatrixXd Z, K;
   if (lowRank) {
     size_t reuse = std::min(session.cachedRows.size(), inequalities.size());
