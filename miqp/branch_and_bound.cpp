@@ -198,19 +198,25 @@ solver::QpResult solveRelaxation(const GridProblem& g,
   if (static_cast<Index>(active->face.size()) != F) active->face.assign(F, 0);
   const solver::QpSession session(p, qp);
   solver::QpResult r;
+  bool forceAll = false;
   for (int round = 0;; ++round) {
-    const bool all = round >= active->maxRounds;
+    const bool all = forceAll || round >= active->maxRounds;
     r = session.solve(rowsOf(all ? std::vector<char>(F, 1) : active->face));
     if (!(r.status == solver::QpStatus::Optimal ||
-          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0)))
-      return r;
+          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0))) {
+      if (all) return r;
+      // A subset of the constraints cannot be infeasible when the whole set is not, but the
+      // interior point can misjudge a degenerate subset: the whole set decides.
+      forceAll = true;
+      continue;
+    }
     const param::FlipCount flips = param::countFlips(g.cornerUV(r.x));
     bool added = false;
     for (Index f : flips.faces)
       if (!active->face[f]) active->face[f] = 1, added = true;
     if (flips.faces.empty() || all) return r;
     if (!added) {  // constrained triangles flipped only by round-off: constrain every triangle
-      active->maxRounds = round + 1;
+      forceAll = true;
       continue;
     }
   }

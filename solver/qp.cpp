@@ -157,7 +157,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const QpOptions& opt = session.opt;
   // Low-rank path (Woodbury): Z = H^-1 C^T, K = C Z; then every Newton system is k x k.
   // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
-  const bool lowRank = allowLowRank && C.rows() <= T.cols() &&
+  const bool lowRank = allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
                        static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   Eigen::MatrixXd Z, K;
   if (lowRank) {
