@@ -61,6 +61,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"folded", q.foldedQuads},
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
+  j["sharp_features_dropped"] = s.sharpFeaturesDropped;
   j["extract"] = {{"quads", r.extractStats.quads},
                   {"unclosed_faces", r.extractStats.unclosedFaces},
                   {"placement_walk_failures", s.placementWalkFailures},
@@ -76,7 +77,7 @@ Runner addRemeshCommand(CLI::App& app) {
   struct Args {
     std::string input, output, report, sizing, field, featureFile, writeMap, ablation;
     bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
-         features = false, keepInvalid = false;
+         features = false, keepInvalid = false, keepFeatures = false;
     double edge = 0, edgeRel = 0.025, quads = 0, alpha = 0.5, timeLimit = 30;
     remesh::RemeshOptions options;
     Args() { options.features.minSharpComponentEdges = 8; }  // isolated creases are scan noise
@@ -120,6 +121,8 @@ Runner addRemeshCommand(CLI::App& app) {
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));
   sub->add_option("--write-map", args->writeMap, "Write the integer-grid map M_int (OBJ with vt)");
+  sub->add_flag("--keep-features", args->keepFeatures,
+                "Never retry without the detected sharp edges when the result does not verify");
   sub->add_flag("--keep-invalid", args->keepInvalid,
                 "Write -o even when the result is invalid (for debugging)");
   sub->add_flag("-v,--verbose", args->verbose, "Log the integer search on stderr");
@@ -136,6 +139,7 @@ Runner addRemeshCommand(CLI::App& app) {
     o.targetQuads = args->quads;
     o.alpha = args->alpha;
     o.miqp.timeLimit = args->timeLimit;
+    o.dropFeaturesOnFailure = !args->keepFeatures;
     if (!args->sizing.empty())
       o.sizing.vertexSizing =
           param::readVertexSizing(args->sizing, prepared.fileVertex, prepared.summary.fileVertices);
@@ -185,6 +189,8 @@ Runner addRemeshCommand(CLI::App& app) {
       std::printf("  %d cones, M_- %d vertices, %d separators, B&B %d nodes, gap %.3g (%s)\n",
                   r.stats.cones, r.stats.decimatedVertices, r.stats.separators,
                   r.integer.stats.nodes, r.integer.gap, r.integer.stats.stop.c_str());
+      if (r.stats.sharpFeaturesDropped)
+        std::printf("  sharp features dropped: with them the result did not verify\n");
       if (r.stats.scale > 1)
         std::printf(
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "

@@ -54,7 +54,9 @@ double meanEdgeLength(const PolyMesh& q) {
 
 }  // namespace
 
-RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
+namespace {
+
+RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult out;
   RemeshStats& st = out.stats;
   Timer timer(st, opt);
@@ -158,7 +160,15 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     timer.run("place", [&] {
       for (Index v = 0; v < out.quads.numVertices(); ++v) {
         const extract::SurfacePoint& p = ex.vertexLocation[v];
-        const decimate::RelaxedPoint q = decimate::locateOnInput(minus, p.face, p.bary);
+        decimate::RelaxedPoint q = decimate::locateOnInput(minus, p.face, p.bary);
+        // A point on an edge of M_- that is also on the boundary of the domain can make the
+        // floating-point walk leave the domain; the same point moved 1e-9 towards the inside
+        // of its triangle is found.
+        for (double eps = 1e-9; !q.ok && eps <= 1e-5; eps *= 100) {
+          const Vec3 inner = (1 - eps) * p.bary + Vec3::Constant(eps / 3);
+          const decimate::RelaxedPoint retry = decimate::locateOnInput(minus, p.face, inner);
+          if (retry.ok) q = retry;
+        }
         if (!q.ok) ++st.placementWalkFailures;
         out.quads.positions[v] =
             q.position;  // clamped into the last triangle of the walk when it failed
@@ -186,6 +196,33 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   }
   out.integer.problem = {};  // large, not needed by callers
   return out;
+}
+
+}  // namespace
+
+RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
+  std::string first;
+  try {
+    RemeshResult r = remeshOnce(mesh, opt);
+    if (r.valid || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
+        r.stats.featureEdges == 0)
+      return r;
+    first = r.message;
+  } catch (const Error& e) {
+    if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
+        e.code() != ErrorCode::SolverFailure)
+      throw;
+    first = e.what();
+  }
+  // Sharp edges the map could not keep on iso-lines leave quads folded across the crease, and
+  // feature corners closer than a grid unit leave no valid rounding: without the detected
+  // sharp edges (boundaries and user features stay) the same size often verifies.
+  RemeshOptions o = opt;
+  o.features.detectSharpEdges = false;
+  RemeshResult r = remeshOnce(mesh, o);
+  r.stats.sharpFeaturesDropped = true;
+  r.message = r.valid ? "" : r.message + " (also with sharp features: " + first + ")";
+  return r;
 }
 
 }  // namespace rmiq::remesh

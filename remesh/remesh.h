@@ -44,8 +44,11 @@ struct RemeshOptions {
   separate::SeparatorOptions separatorSearch;
   int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
   miqp::MiqpOptions miqp;
-  int maxRefinementAttempts =
-      6;  // re-solve at sqrt 2 x the density while the quads fold on the surface
+  // Re-solve at sqrt 2 x the density while the quads fold on the surface.
+  int maxRefinementAttempts = 6;
+  // When the result does not verify with detected sharp edges, run once more without them
+  // (stats.sharpFeaturesDropped tells).
+  bool dropFeaturesOnFailure = true;
   extract::ExtractOptions extract;
   verify::QuadCheckOptions check;  // stage 9 (distances sampled with check.samples)
   std::uint64_t seed = 1;          // only where randomness enters (sampling in the check)
@@ -60,12 +63,13 @@ struct RemeshStats {
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
   Index separators = 0;  // separator inequalities added
   int separatorRounds = 0;
-  double requestedEdgeLength = 0;   // world units
-  double achievedEdgeLength = 0;    // mean quad edge length
-  double requestedQuads = 0;        // area / h^2
-  Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
-  int attempts = 0;                 // stage 6-9 runs (more than 1: the quads folded on the surface)
-  double scale = 1;                 // 2^k of the primal heuristic (1 = the requested size)
+  double requestedEdgeLength = 0;     // world units
+  double achievedEdgeLength = 0;      // mean quad edge length
+  double requestedQuads = 0;          // area / h^2
+  Index placementWalkFailures = 0;    // quad vertices whose walk to the input surface ended early
+  bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
+  int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
+  double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 
