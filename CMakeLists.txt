@@ -18,7 +18,7 @@ include(cmake/warnings.cmake)
 
 # One folder per pipeline stage; each defines a library target rmiq_<stage>.
 # The order is the dependency order: a stage only links to the ones before it.
-set(RMIQ_STAGES mesh verify solver field param decimate separate miqp extract remesh)
+set(RMIQ_STAGES mesh verify solver field param decimate separate miqp refine extract remesh)
 # For work in progress: -DRMIQ_EXCLUDE_STAGES="field;extract" builds without those folders.
 set(RMIQ_EXCLUDE_STAGES "" CACHE STRING "Stage folders to leave out of the build")
 list(REMOVE_ITEM RMIQ_STAGES ${RMIQ_EXCLUDE_STAGES})

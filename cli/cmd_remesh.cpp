@@ -62,6 +62,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
+  j["refine_levels"] = s.refineLevels;
   j["extract"] = {{"quads", r.extractStats.quads},
                   {"unclosed_faces", r.extractStats.unclosedFaces},
                   {"placement_walk_failures", s.placementWalkFailures},
@@ -77,7 +78,7 @@ Runner addRemeshCommand(CLI::App& app) {
   struct Args {
     std::string input, output, report, sizing, field, featureFile, writeMap, ablation;
     bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
-         features = false, keepInvalid = false, keepFeatures = false;
+         features = false, keepInvalid = false, keepFeatures = false, refine = false;
     double edge = 0, edgeRel = 0.025, quads = 0, alpha = 0.5, timeLimit = 30;
     remesh::RemeshOptions options;
     Args() { options.features.minSharpComponentEdges = 8; }  // isolated creases are scan noise
@@ -121,6 +122,8 @@ Runner addRemeshCommand(CLI::App& app) {
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));
   sub->add_option("--write-map", args->writeMap, "Write the integer-grid map M_int (OBJ with vt)");
+  sub->add_flag("--refine", args->refine,
+                "Stage 7 (experimental): subdivide M_int and re-optimise with the integers fixed");
   sub->add_flag("--keep-features", args->keepFeatures,
                 "Never retry without the detected sharp edges when the result does not verify");
   sub->add_flag("--keep-invalid", args->keepInvalid,
@@ -140,6 +143,7 @@ Runner addRemeshCommand(CLI::App& app) {
     o.alpha = args->alpha;
     o.miqp.timeLimit = args->timeLimit;
     o.dropFeaturesOnFailure = !args->keepFeatures;
+    o.refine = args->refine;
     if (!args->sizing.empty())
       o.sizing.vertexSizing =
           param::readVertexSizing(args->sizing, prepared.fileVertex, prepared.summary.fileVertices);

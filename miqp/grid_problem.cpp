@@ -92,6 +92,59 @@ LinearVec2 GridProblem::pathExpression(Index corner, const std::vector<Index>& c
   return e;
 }
 
+void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation) {
+  const Index F = static_cast<Index>(g.cornerWedge.size()) / 3, n = g.numVariables();
+  // ---- E4 (paper Sec. 3.2) ----
+  std::vector<Eigen::Triplet<double>> trip;
+  g.qp.c = solver::Vector::Zero(n);
+  g.energyConstant = 0;
+  g.orientationRows.clear();
+  g.orientationFaceStart.assign(F + 1, -1);
+  for (Index f = 0; f < F; ++f) {
+    const Vec2 d[3] = {g.domainUV[3 * f], g.domainUV[3 * f + 1], g.domainUV[3 * f + 2]};
+    const Vec2 e1 = d[1] - d[0], e2 = d[2] - d[0];
+    const double twoA = e1.x() * e2.y() - e1.y() * e2.x();
+    if (!(twoA > 0)) continue;  // M_- is positively oriented; guard anyway
+    const double area = 0.5 * twoA;
+    Vec2 grad[3];
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 e = d[(i + 2) % 3] - d[(i + 1) % 3];
+      grad[i] = Vec2(-e.y(), e.x()) / twoA;
+    }
+    Index cu[3], cv[3];
+    for (int i = 0; i < 3; ++i)
+      cu[i] = g.u(g.cornerWedge[3 * f + i]), cv[i] = g.v(g.cornerWedge[3 * f + i]);
+    // four terms w (a.x - b)^2: du/dx - 1, dv/dy - 1 (weight alpha), du/dy, dv/dx (1 - alpha)
+    const struct {
+      const Index* var;
+      int axis;
+      double target, weight;
+    } terms[4] = {
+        {cu, 0, 1.0, alpha}, {cv, 1, 1.0, alpha}, {cu, 1, 0.0, 1 - alpha}, {cv, 0, 0.0, 1 - alpha}};
+    for (const auto& t : terms) {
+      const double w = area * t.weight;
+      for (int i = 0; i < 3; ++i) {
+        const double ai = grad[i][t.axis];
+        g.qp.c[t.var[i]] += -2 * w * t.target * ai;
+        for (int j = 0; j < 3; ++j)
+          trip.emplace_back(t.var[i], t.var[j], 2 * w * ai * grad[j][t.axis]);
+      }
+      g.energyConstant += w * t.target * t.target;
+    }
+    // ---- orientation constraints (4) with M_- as the reference shape ----
+    const param::TriangleConstraints tc = param::orientationConstraints(
+        {d[0], d[1], d[2]}, {cu[0], cu[1], cu[2]}, {cv[0], cv[1], cv[2]}, orientation);
+    g.virtualSplits += tc.virtuallySplit;
+    g.orientationFaceStart[f] = static_cast<Index>(g.orientationRows.size());
+    g.orientationRows.insert(g.orientationRows.end(), tc.rows.begin(), tc.rows.end());
+  }
+  g.orientationFaceStart[F] = static_cast<Index>(g.orientationRows.size());
+  for (Index f = F - 1; f >= 0; --f)  // faces skipped above (never in practice) get empty ranges
+    if (g.orientationFaceStart[f] < 0) g.orientationFaceStart[f] = g.orientationFaceStart[f + 1];
+  g.qp.Q.resize(n, n);
+  g.qp.Q.setFromTriplets(trip.begin(), trip.end());
+}
+
 GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProblemOptions& opt) {
   GridProblem g;
   g.scale = opt.scale;
@@ -389,54 +442,7 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
       }
   }
 
-  // ---- E4 (paper Sec. 3.2) ----
-  std::vector<Eigen::Triplet<double>> trip;
-  g.qp.c = solver::Vector::Zero(n);
-  const double alpha = opt.alpha;
-  g.orientationFaceStart.assign(F + 1, -1);
-  for (Index f = 0; f < F; ++f) {
-    const Vec2 d[3] = {g.domainUV[3 * f], g.domainUV[3 * f + 1], g.domainUV[3 * f + 2]};
-    const Vec2 e1 = d[1] - d[0], e2 = d[2] - d[0];
-    const double twoA = e1.x() * e2.y() - e1.y() * e2.x();
-    if (!(twoA > 0)) continue;  // M_- is positively oriented; guard anyway
-    const double area = 0.5 * twoA;
-    Vec2 grad[3];
-    for (int i = 0; i < 3; ++i) {
-      const Vec2 e = d[(i + 2) % 3] - d[(i + 1) % 3];
-      grad[i] = Vec2(-e.y(), e.x()) / twoA;
-    }
-    Index cu[3], cv[3];
-    for (int i = 0; i < 3; ++i)
-      cu[i] = g.u(g.cornerWedge[3 * f + i]), cv[i] = g.v(g.cornerWedge[3 * f + i]);
-    // four terms w (a.x - b)^2: du/dx - 1, dv/dy - 1 (weight alpha), du/dy, dv/dx (1 - alpha)
-    const struct {
-      const Index* var;
-      int axis;
-      double target, weight;
-    } terms[4] = {
-        {cu, 0, 1.0, alpha}, {cv, 1, 1.0, alpha}, {cu, 1, 0.0, 1 - alpha}, {cv, 0, 0.0, 1 - alpha}};
-    for (const auto& t : terms) {
-      const double w = area * t.weight;
-      for (int i = 0; i < 3; ++i) {
-        const double ai = grad[i][t.axis];
-        g.qp.c[t.var[i]] += -2 * w * t.target * ai;
-        for (int j = 0; j < 3; ++j)
-          trip.emplace_back(t.var[i], t.var[j], 2 * w * ai * grad[j][t.axis]);
-      }
-      g.energyConstant += w * t.target * t.target;
-    }
-    // ---- orientation constraints (4) with M_- as the reference shape ----
-    const param::TriangleConstraints tc = param::orientationConstraints(
-        {d[0], d[1], d[2]}, {cu[0], cu[1], cu[2]}, {cv[0], cv[1], cv[2]}, opt.orientation);
-    g.virtualSplits += tc.virtuallySplit;
-    g.orientationFaceStart[f] = static_cast<Index>(g.orientationRows.size());
-    g.orientationRows.insert(g.orientationRows.end(), tc.rows.begin(), tc.rows.end());
-  }
-  g.orientationFaceStart[F] = static_cast<Index>(g.orientationRows.size());
-  for (Index f = F - 1; f >= 0; --f)  // faces skipped above (never in practice) get empty ranges
-    if (g.orientationFaceStart[f] < 0) g.orientationFaceStart[f] = g.orientationFaceStart[f + 1];
-  g.qp.Q.resize(n, n);
-  g.qp.Q.setFromTriplets(trip.begin(), trip.end());
+  assembleFaceTerms(g, opt.alpha, opt.orientation);
   return g;
 }
 

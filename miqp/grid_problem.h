@@ -81,4 +81,9 @@ struct GridProblem {
 GridProblem buildGridProblem(const decimate::DecimatedMap& minus,
                              const GridProblemOptions& options = {});
 
+// E4 and the orientation constraints of every face from g.domainUV and g.cornerWedge (sets
+// qp.Q, qp.c, energyConstant, orientationRows, orientationFaceStart); used by buildGridProblem
+// and by the refinement stage on its own triangulation.
+void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation);
+
 }  // namespace rmiq::miqp

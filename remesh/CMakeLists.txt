@@ -2,4 +2,4 @@
 # The end-to-end remesher: stages 1-9 as one call.
 rmiq_add_stage(remesh
   SOURCES remesh.cpp
-  DEPS rmiq_miqp rmiq_extract rmiq_verify)
+  DEPS rmiq_miqp rmiq_refine rmiq_extract rmiq_verify)

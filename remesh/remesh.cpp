@@ -10,6 +10,7 @@
 #include "mesh/connectivity.h"
 #include "mesh/error.h"
 #include "miqp/separator_constraints.h"
+#include "refine/refine.h"
 
 namespace rmiq::remesh {
 namespace {
@@ -147,9 +148,25 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     st.scale = out.integer.problem.scale;
     st.attempts = attempt + 1;
 
-    // ---- stage 7: M_int ----
+    // ---- stage 7: M_int, refined (paper Sec. 3.4) unless that fails ----
     out.integerMap.mesh = minus.mesh.mesh;
     out.integerMap.uv = out.integer.cornerUV;
+    refine::RefinedMap refined;
+    if (opt.refine) {
+      refine::RefineOptions ro2 = opt.refineOptions;
+      ro2.alpha = opt.alpha;
+      ro2.qp = mo.qp;
+      refined = timer.run("refine", [&] { return refine::refineMap(minus, out.integer, ro2); });
+      st.refineLevels = refined.ok ? refined.levels : 0;
+      if (refined.ok) out.integerMap = refined.map;
+    }
+    // a point of the map's triangulation -> a point of M_-
+    auto toMinus = [&](const extract::SurfacePoint& p) {
+      if (!refined.ok) return p;
+      const auto& b = refined.parentBary[p.face];
+      return extract::SurfacePoint{refined.parentFace[p.face],
+                                   p.bary[0] * b[0] + p.bary[1] * b[1] + p.bary[2] * b[2]};
+    };
 
     // ---- stage 8: extraction, vertices on the input surface ----
     extract::ExtractResult ex =
@@ -159,7 +176,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     st.placementWalkFailures = 0;
     timer.run("place", [&] {
       for (Index v = 0; v < out.quads.numVertices(); ++v) {
-        const extract::SurfacePoint& p = ex.vertexLocation[v];
+        const extract::SurfacePoint p = toMinus(ex.vertexLocation[v]);
         decimate::RelaxedPoint q = decimate::locateOnInput(minus, p.face, p.bary);
         // A point on an edge of M_- that is also on the boundary of the domain can make the
         // floating-point walk leave the domain; the same point moved 1e-9 towards the inside

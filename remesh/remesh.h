@@ -20,6 +20,7 @@
 #include "field/features.h"
 #include "miqp/branch_and_bound.h"
 #include "param/relaxed.h"
+#include "refine/refine.h"
 #include "separate/separators.h"
 #include "verify/map_check.h"
 #include "verify/quad_check.h"
@@ -44,6 +45,10 @@ struct RemeshOptions {
   separate::SeparatorOptions separatorSearch;
   int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
   miqp::MiqpOptions miqp;
+  // Stage 7 (opt-in): measured, it does not remove the few folded quads seen on rocker-arm and
+  // face and makes the disk need a finer grid, so it is off by default.
+  bool refine = false;
+  refine::RefineOptions refineOptions;
   // Re-solve at sqrt 2 x the density while the quads fold on the surface.
   int maxRefinementAttempts = 6;
   // When the result does not verify with detected sharp edges, run once more without them
@@ -67,6 +72,7 @@ struct RemeshStats {
   double achievedEdgeLength = 0;      // mean quad edge length
   double requestedQuads = 0;          // area / h^2
   Index placementWalkFailures = 0;    // quad vertices whose walk to the input surface ended early
+  int refineLevels = 0;               // 1:4 subdivisions of M_int by stage 7 (0: not refined)
   bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
   int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
   double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
