@@ -63,6 +63,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"topology_matches", q.topologyMatches}};
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
   j["refine_levels"] = s.refineLevels;
+  j["folded_before_untangling"] = s.foldedBeforeUntangling;
   j["extract"] = {{"quads", r.extractStats.quads},
                   {"unclosed_faces", r.extractStats.unclosedFaces},
                   {"placement_walk_failures", s.placementWalkFailures},

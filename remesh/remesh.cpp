@@ -11,6 +11,7 @@
 #include "mesh/error.h"
 #include "miqp/separator_constraints.h"
 #include "refine/refine.h"
+#include "remesh/untangle.h"
 
 namespace rmiq::remesh {
 namespace {
@@ -192,6 +193,16 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
       }
       return 0;
     });
+
+    if (opt.untangle) {
+      Index before = 0;
+      for (Index f = 0; f < out.quads.numFaces(); ++f)
+        before += out.quads.degree(f) == 4 && !(quadScaledJacobian(out.quads, f) > 0);
+      if (before) {
+        st.foldedBeforeUntangling = before;
+        timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });
+      }
+    }
 
     // ---- stage 9: verification ----
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });

@@ -49,6 +49,7 @@ struct RemeshOptions {
   // face and makes the disk need a finer grid, so it is off by default.
   bool refine = false;
   refine::RefineOptions refineOptions;
+  bool untangle = true;  // move the vertices around quads folded on the surface (remesh/untangle.h)
   // Re-solve at sqrt 2 x the density while the quads fold on the surface.
   int maxRefinementAttempts = 6;
   // When the result does not verify with detected sharp edges, run once more without them
@@ -68,11 +69,13 @@ struct RemeshStats {
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
   Index separators = 0;  // separator inequalities added
   int separatorRounds = 0;
-  double requestedEdgeLength = 0;     // world units
-  double achievedEdgeLength = 0;      // mean quad edge length
-  double requestedQuads = 0;          // area / h^2
-  Index placementWalkFailures = 0;    // quad vertices whose walk to the input surface ended early
-  int refineLevels = 0;               // 1:4 subdivisions of M_int by stage 7 (0: not refined)
+  double requestedEdgeLength = 0;   // world units
+  double achievedEdgeLength = 0;    // mean quad edge length
+  double requestedQuads = 0;        // area / h^2
+  Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
+  Index foldedBeforeUntangling =
+      0;                 // folded quads of the last attempt before untangle.h moved them
+  int refineLevels = 0;  // 1:4 subdivisions of M_int by stage 7 (0: not refined)
   bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
   int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
   double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
