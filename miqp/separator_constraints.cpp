@@ -4,6 +4,8 @@
 #include <cmath>
 #include <set>
 
+#include "param/orientation.h"
+
 namespace rmiq::miqp {
 
 separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const GridProblem& g,
@@ -26,12 +28,7 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
   for (const separate::ConePath& p : paths) {
     const LinearVec2 b = g.pathExpression(p.endCorner, p.crossed);
     const Index wa = g.cornerWedge[p.startCorner];
-    auto value = [&](const solver::LinearRow& r) {
-      double v = 0;
-      for (auto [k, a] : r.terms) v += a * x[k];
-      return v;
-    };
-    const Vec2 delta(value(b.u) - x[g.u(wa)], value(b.v) - x[g.v(wa)]);
+    const Vec2 delta(param::rowValue(b.u, x) - x[g.u(wa)], param::rowValue(b.v, x) - x[g.v(wa)]);
     const int axis = std::fabs(delta.x()) >= std::fabs(delta.y()) ? 0 : 1;
     const double sign = delta[axis] >= 0 ? 1.0 : -1.0;
     Separator s;

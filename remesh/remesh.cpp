@@ -197,7 +197,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     if (opt.untangle) {
       Index before = 0;
       for (Index f = 0; f < out.quads.numFaces(); ++f)
-        before += out.quads.degree(f) == 4 && !(quadScaledJacobian(out.quads, f) > 0);
+        before += out.quads.degree(f) == 4 && !(verify::quadScaledJacobian(out.quads, f) > 0);
       if (before) {
         st.foldedBeforeUntangling = before;
         timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });

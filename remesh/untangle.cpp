@@ -4,27 +4,15 @@
 #include <algorithm>
 
 #include "verify/bvh.h"
+#include "verify/quad_check.h"
 
 namespace rmiq::remesh {
-
-double quadScaledJacobian(const PolyMesh& q, Index f) {
-  const Index* c = q.face(f);
-  const Vec3 p[4] = {q.positions[c[0]], q.positions[c[1]], q.positions[c[2]], q.positions[c[3]]};
-  const Vec3 n = (p[2] - p[0]).cross(p[3] - p[1]).normalized();
-  double m = 1;
-  for (int i = 0; i < 4; ++i) {
-    const Vec3 a = p[(i + 1) % 4] - p[i], b = p[(i + 3) % 4] - p[i];
-    const double l = a.norm() * b.norm();
-    m = std::min(m, l > 0 ? a.cross(b).dot(n) / l : -1.0);
-  }
-  return m;
-}
 
 Index untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOptions& opt) {
   auto folded = [&] {
     std::vector<Index> out;
     for (Index f = 0; f < q.numFaces(); ++f)
-      if (q.degree(f) == 4 && !(quadScaledJacobian(q, f) > 0)) out.push_back(f);
+      if (q.degree(f) == 4 && !(verify::quadScaledJacobian(q, f) > 0)) out.push_back(f);
     return out;
   };
   std::vector<Index> bad = folded();

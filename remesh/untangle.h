@@ -15,9 +15,6 @@ struct UntangleOptions {
   int ringGrowth = 2;  // also move the vertices this many edge rings around the folded quads
 };
 
-// Minimum scaled Jacobian over the corners of quad f (corner normals against the quad normal).
-double quadScaledJacobian(const PolyMesh& quads, Index f);
-
 // Returns the number of quads still folded afterwards.
 Index untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,
                           const UntangleOptions& options = {});

@@ -92,6 +92,23 @@ OneSided oneSidedDistance(const std::vector<Vec3>& pts, Index areaSamples, const
 
 }  // namespace
 
+double quadScaledJacobian(const PolyMesh& q, Index f) {
+  const Index* v = q.face(f);
+  Vec3 e1[4], e2[4], n = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) {
+    e1[i] = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
+    e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
+    n += e1[i].cross(e2[i]);
+  }
+  const double nn = n.norm();
+  double sj = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    const double l = e1[i].norm() * e2[i].norm();
+    sj = std::min(sj, (nn > 0 && l > 0) ? std::clamp(n.dot(e1[i].cross(e2[i])) / (nn * l), -1.0, 1.0) : 0.0);
+  }
+  return sj;
+}
+
 QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
                               const QuadCheckOptions& options) {
   QuadCheckReport r;
@@ -176,12 +193,9 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
       e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
       n += e1[i].cross(e2[i]);
     }
-    const double nn = n.norm();
-    double sj = 1.0;
+    const double sj = quadScaledJacobian(q, f);
     for (int i = 0; i < 4; ++i) {
       const double l = e1[i].norm() * e2[i].norm();
-      const double s = (nn > 0 && l > 0) ? std::clamp(n.dot(e1[i].cross(e2[i])) / (nn * l), -1.0, 1.0) : 0.0;
-      sj = std::min(sj, s);
       const double ang = std::atan2(e1[i].cross(e2[i]).norm(), e1[i].dot(e2[i])) * 180.0 / kPi;
       const double dev = l > 0 ? std::fabs(ang - 90.0) : 90.0;
       devSum += dev, ++corners;

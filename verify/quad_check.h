@@ -48,6 +48,10 @@ struct QuadCheckReport {
   std::vector<std::string> reasons;
 };
 
+// Scaled Jacobian of quad f: the minimum over its corners of the corner's normalized cross
+// product against the quad's average normal (<= 0: folded). The definition `checkQuadMesh` uses.
+double quadScaledJacobian(const PolyMesh& quads, Index f);
+
 QuadCheckReport checkQuadMesh(const PolyMesh& quads, const TriMesh* reference,
                               const QuadCheckOptions& options = {});
 
