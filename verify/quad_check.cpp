@@ -90,16 +90,27 @@ OneSided oneSidedDistance(const std::vector<Vec3>& pts, Index areaSamples, const
   return r;
 }
 
+// The edges leaving each corner of quad f (to the next and to the previous corner) and the
+// sum of the corner cross products (the quad's average normal, unnormalized).
+struct QuadCorners {
+  Vec3 e1[4], e2[4], n = Vec3::Zero();
+};
+QuadCorners quadCorners(const PolyMesh& q, Index f) {
+  QuadCorners c;
+  const Index* v = q.face(f);
+  for (int i = 0; i < 4; ++i) {
+    c.e1[i] = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
+    c.e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
+    c.n += c.e1[i].cross(c.e2[i]);
+  }
+  return c;
+}
+
 }  // namespace
 
 double quadScaledJacobian(const PolyMesh& q, Index f) {
-  const Index* v = q.face(f);
-  Vec3 e1[4], e2[4], n = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) {
-    e1[i] = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
-    e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
-    n += e1[i].cross(e2[i]);
-  }
+  const QuadCorners c = quadCorners(q, f);
+  const Vec3 *e1 = c.e1, *e2 = c.e2, &n = c.n;
   const double nn = n.norm();
   double sj = 1.0;
   for (int i = 0; i < 4; ++i) {
@@ -186,13 +197,8 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
   r.sjMin = r.quads ? 1.0 : 0.0;
   for (Index f = 0; f < q.numFaces(); ++f) {
     if (q.degree(f) != 4) continue;
-    const Index* v = q.face(f);
-    Vec3 e1[4], e2[4], n = Vec3::Zero();
-    for (int i = 0; i < 4; ++i) {
-      e1[i] = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
-      e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
-      n += e1[i].cross(e2[i]);
-    }
+    const QuadCorners c = quadCorners(q, f);
+    const Vec3 *e1 = c.e1, *e2 = c.e2;
     const double sj = quadScaledJacobian(q, f);
     for (int i = 0; i < 4; ++i) {
       const double l = e1[i].norm() * e2[i].norm();
