@@ -44,6 +44,7 @@ nlohmann::json toJson(const extract::ExtractStats& s) {
           {"fold_flaps", s.foldFlaps},
           {"closed_fold_groups", s.closedFoldGroups},
           {"fold_quads", s.foldQuads},
+          {"dissolved_doublets", s.dissolvedDoublets},
           {"blended_vertices", s.blendedVertices},
           {"unused_grid_points", s.unusedGridPoints},
           {"unclosed", unclosed},

@@ -309,6 +309,7 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
         }
       }
     }
+    st.dissolvedDoublets = dissolveFoldDoublets(quads, firstFill);
     std::vector<bool> done(cells.size(), false);
     for (size_t i = 0; i < groups.size(); ++i) done[groupRoot[i]] = closed[i];
     st.closedFoldGroups = Index(std::count(closed.begin(), closed.end(), true));

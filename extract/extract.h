@@ -79,6 +79,7 @@ struct ExtractStats {
   Index closedFoldGroups = 0;   // open faces covering their square n >= 1 times that did not close
                                 // on their own, closed from the quads around them (fold_holes.h)
   Index foldQuads = 0;          // the quads they gave
+  Index dissolvedDoublets = 0;  // valence-2 vertices of those tilings, their two quads merged into one
   Index blendedVertices = 0;    // vertices placed by ExtractOptions::coneCopyWeight
   Index unusedGridPoints = 0;   // grid points no quad uses (dropped)
   std::vector<UnclosedFace> unclosed;  // up to ExtractOptions::maxReported

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace rmiq::extract {
@@ -129,6 +130,44 @@ Index closeFoldHoles(const std::vector<FoldHoleGroup>& groups, const FoldHoleOpt
     }
   }
   return added;
+}
+
+Index dissolveFoldDoublets(std::vector<Quad>& quads, size_t firstFold) {
+  std::vector<bool> fold(quads.size(), false), removed(quads.size(), false);
+  for (size_t i = firstFold; i < quads.size(); ++i) fold[i] = true;
+  Index dissolved = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::unordered_map<Index, std::vector<size_t>> around;  // vertex -> quads using it
+    for (size_t i = 0; i < quads.size(); ++i)
+      if (!removed[i])
+        for (Index v : quads[i]) around[v].push_back(i);
+    for (size_t i = 0; i < quads.size() && !changed; ++i) {
+      if (removed[i]) continue;
+      for (int k = 0; k < 4 && !changed; ++k) {
+        const Quad& q = quads[i];
+        const Index v = q[k], a = q[(k + 1) % 4], x = q[(k + 2) % 4], c = q[(k + 3) % 4];
+        const std::vector<size_t>& at = around[v];
+        if (at.size() != 2) continue;
+        const size_t j = at[0] == i ? at[1] : at[0];
+        if (j == i || !(fold[i] || fold[j])) continue;
+        const Quad& o = quads[j];
+        const int l = int(std::find(o.begin(), o.end(), v) - o.begin());
+        const Index y = o[(l + 2) % 4];
+        if (o[(l + 1) % 4] != c || o[(l + 3) % 4] != a || y == x) continue;
+        quads[i] = {a, x, c, y};
+        fold[i] = true;
+        removed[j] = true;
+        ++dissolved;
+        changed = true;
+      }
+    }
+  }
+  size_t w = 0;
+  for (size_t i = 0; i < quads.size(); ++i)
+    if (!removed[i]) quads[w++] = quads[i];
+  quads.resize(w);
+  return dissolved;
 }
 
 }  // namespace rmiq::extract

@@ -39,4 +39,12 @@ Index closeFoldHoles(const std::vector<FoldHoleGroup>& groups, const FoldHoleOpt
                      std::vector<std::array<Index, 4>>& quads, std::vector<bool>& closed,
                      std::vector<Index>* filledBy = nullptr);
 
+// Dissolves the doublets the tilings above create: a vertex v used by exactly two quads
+// (v, a, x, c) and (v, c, y, a), which share both of its edges (valence 2), at least one
+// of them a fold quad (index >= firstFold), becomes the one quad (a, x, c, y) covering the
+// same region. Repeated until none is left (the merged quad counts as a fold quad). Only
+// doublets of our own tilings are touched: elsewhere the quads are the map's, and a doublet
+// there is the map's (QEx keeps those too). Returns the number of vertices dissolved.
+Index dissolveFoldDoublets(std::vector<std::array<Index, 4>>& quads, size_t firstFold);
+
 }  // namespace rmiq::extract

@@ -2,11 +2,14 @@
 // Extraction on integer-grid maps built in code (tests/extract/test_maps.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <map>
 #include <string>
 
 #include "extract/extract.h"
+#include "extract/fold_holes.h"
 #include "mesh/io.h"
 #include "tests/extract/test_maps.h"
 #include "verify/quad_check.h"
@@ -142,6 +145,22 @@ TEST(Extract, DegenerateMapDoesNotCrash) {
   const ExtractResult r = extractQuadMesh(map);
   EXPECT_EQ(r.stats.quads, 0);
   EXPECT_EQ(r.stats.degenerateTriangles, map.mesh.numFaces());
+}
+
+// The configuration of duck_miq_16 (shared/qex-suite): the quad (16, 14, 2, 17) tiled by one
+// map quad and two fold quads through two extra vertices, 18 a doublet (valence 2) and 6 one
+// after the first merge. Dissolving them leaves the one quad QEx gives; a doublet of two map
+// quads (40, 41) is kept.
+TEST(FoldHoles, DoubletsOfFoldTilingsAreDissolved) {
+  std::vector<std::array<Index, 4>> quads = {{17, 55, 9, 16}, {18, 17, 16, 6}, {40, 41, 42, 43},
+                                             {40, 43, 44, 41}, {16, 14, 2, 6},  {18, 6, 2, 17}};
+  EXPECT_EQ(dissolveFoldDoublets(quads, 4), 2);
+  ASSERT_EQ(quads.size(), 4u);
+  std::array<Index, 4> q = quads[1];
+  std::rotate(q.begin(), std::min_element(q.begin(), q.end()), q.end());
+  EXPECT_EQ(q, (std::array<Index, 4>{2, 17, 16, 14}));
+  EXPECT_EQ(quads[2], (std::array<Index, 4>{40, 41, 42, 43}));
+  EXPECT_EQ(quads[3], (std::array<Index, 4>{40, 43, 44, 41}));
 }
 
 }  // namespace

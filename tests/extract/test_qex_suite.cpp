@@ -46,7 +46,7 @@ struct Expected {
 };
 constexpr Expected kExpected[] = {
     {"duck_miq_4", 1075, 1073, 1075, 1073},
-    {"duck_miq_16", 61, 59, 52, 39},
+    {"duck_miq_16", 59, 57, 52, 39},
     {"duck_qc_8", 276, 274, 268, 248},
 };
 
