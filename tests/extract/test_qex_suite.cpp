@@ -21,25 +21,37 @@ namespace {
 const std::string kSuite = std::string(RMIQ_SHARED_DIR) + "/qex-suite/";
 
 // What we reach against QEx (vertices and faces of both, matched vertices, identical faces),
-// with ExtractOptions::coneCopyWeight = 0.4 (QEx's placement of a merged grid point
-// with a copy on a cone, measured on these references). duck_miq_4 matches exactly.
-// duck_qc_8 / duck_miq_16 keep residual differences, all at clusters of cones inside
-// fold-overs (MIQ/QuadCover greedy rounding puts several cones within one or two grid
-// squares): (a) 2 merged classes (qc_8: grid points 63 and 69) that QEx places at the
-// copy F itself, not at 0.6 F + 0.4 C; their cone copy lies ~0.06 of the diagonal away,
-// a different spot of the surface; (b) vertices where 2-3 cones and several copies meet,
-// which QEx places at points that are no 2-point blend of copies (residual > 50e-6 diag
-// for every pair); (c) duck_qc_8 has one vertex and one quad more than QEx, duck_miq_16
-// three of each. Face by face (RMIQ_QEX_DUMP_DIR), every extra pair sits at an open face
-// covering its square twice (fold_holes.h) whose corner sets have one grid point P at two
-// opposite corners (k, k+2) and 2-3 copies at another corner. We tile it with two quads
-// [.., P, ..] and [P, ..] sharing the edge at P; QEx merges two of the copies at one
-// corner into one vertex X and keeps one quad: its second sheet is [P, X, P, .] (zero
-// area, dropped), so P is left with valence 2 (qc_8: reference vertex 211 next to 124;
-// miq_16: reference 48 next to 25, and 37 where the collapse also removes one of our
-// vertices). Not yet reproduced: every double-covered group of the suite (5 more, where
-// QEx agrees with our two quads) has the same corner-set structure, so the criterion is
-// not in the corner sets; the merged copies lie in different charts, 2-10 units apart.
+// with ExtractOptions::coneCopyWeight = 0.4. duck_miq_4 matches exactly; the rest, difference
+// by difference, with which side is right (rmiq check / qmeval on both meshes; both are
+// INVALID on duck_qc_8, 3 folded quads each, the map's own fold-overs):
+//
+// How QEx places a vertex (read from its source, reproduced in the weight 0.4): its traces
+// reverse at fold curves and end at another copy of their start, and at cones with
+// "missing" directions (a floating-point angle-sum estimate) it adds zero-length edges
+// between copies. Its faces thus hold several copies of one grid point; a postprocess merges
+// copies with the same local uv within a face and places the result at their average
+// weighted by the copy's degree in that merge multigraph, +1 for its lowest-index copy. A
+// face copy F joined to a cone copy C in two faces gives 3F + 2C (w = 0.4; exact on all 10
+// such vertices of duck_miq_4, 8 of 10 of duck_qc_8, 10 of 13 of duck_miq_16). The degrees come from QEx's traced faces, which
+// our open faces (cell unions) do not reproduce inside fold-overs: duck_qc_8's cone copies
+// g22 and g7 each lie in exactly one of our open faces with their partner, QEx gives g22
+// weight 2 and g7 weight 0. Matching them would take QEx's tracing and its inexact valence
+// estimate, which we do not adopt (no epsilon decisions).
+//  - placement only (same faces otherwise): duck_qc_8 reference vertices 27, 33 (QEx: F
+//    alone), 53 (QEx: 4:4:3 of three cone copies, residual 4e-8 of the diagonal), 213;
+//    duck_miq_16 reference 1, 9, 37. Neither side is "right": the map is not injective
+//    there, so no position is the preimage; QEx's averages of copies up to 0.06 diagonal
+//    apart lie off the surface, ours with w = 0 lie on it (vertexLocation always does).
+//  - duck_qc_8 +1 V +1 F (ours 167 and 227 for reference 124): QEx has a doublet there
+//    (vertex 211 of valence 2, quads [211 124 156 150] and [124 211 150 149] sharing two
+//    edges) and a valence-6 vertex 124; we have two vertices and no doublet (qmeval valence
+//    histogram: ours 3:16 4:252 5:8, QEx 2:1 3:16 4:249 5:8 6:1). Ours is right.
+//  - duck_miq_16 +1 V +1 F (ours 33 and 41 for reference 25): the same, QEx's doublet is
+//    vertex 48. Ours is right. (Reference 1 = ours 0 is a doublet in both: map quads.)
+//  - duck_miq_16 reference 9/37 was 3 quads of ours through 2 extra vertices, a doublet of
+//    our fold tiling; dissolveFoldDoublets now gives QEx's one quad (placement differs).
+// rmiq check: duck_miq_16 ours VALID (QEx: 1 folded quad); duck_qc_8 ours and QEx 3 folded
+// each (ours 1 with w = 0). RMIQ_QEX_STRICT=1 asserts the full match (fails on both).
 struct Expected {
   const char* name;
   Index vertices, faces, matchedVertices, commonFaces;
@@ -113,7 +125,7 @@ TEST_P(QexSuite, MatchesReference) {
     EXPECT_EQ(c.matchedVertices, e.matchedVertices);
     EXPECT_EQ(c.commonFaces, e.commonFaces);
   }
-  // The full match on every case: RMIQ_QEX_STRICT=1 (fails on duck_qc_8 and duck_miq_16, see above).
+  // The full match: RMIQ_QEX_STRICT=1 (fails on duck_qc_8 and duck_miq_16, see above).
   if (std::getenv("RMIQ_QEX_STRICT")) {
     EXPECT_EQ(c.verticesA, c.verticesB);
     EXPECT_EQ(c.facesA, c.facesB);
