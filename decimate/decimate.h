@@ -31,7 +31,8 @@
 
 namespace rmiq::param {
 struct RelaxedMap;
-}
+struct Energy;
+}  // namespace rmiq::param
 namespace rmiq::field {
 struct FeatureGraph;
 struct Singularities;
@@ -182,5 +183,97 @@ double energyE4(const DecimatedMap& map, const std::vector<Vec2>& cornerUV, doub
 // The per-face gradient operator of E4: row 0/1 = d/du, d/dv of the corner values in the
 // face's own chart (so that grad g_s = [G u; G v] for corner coordinates u, v).
 Eigen::Matrix<double, 2, 3> faceGradient(const DecimatedMap& map, Index face);
+
+// ---- the full overlay of both meshes (overlay.cpp) ----
+
+// One piece s ∩ f(t) of the overlay (paper Sec. 3.2, Eq. (E3)): the part of M_- triangle s that
+// relaxed triangle t covers, on one sheet. A triangle s contains no cone inside, so every piece
+// is convex and has one chart change chart(s) -> chart(t); s meets t in two pieces only where
+// s and t together wind around a cone (different sheets, different chart changes).
+struct OverlayPiece {
+  Index minusFace = kInvalid;    // s, triangle of M_-
+  Index relaxedFace = kInvalid;  // t, triangle of M_relaxed (= input triangle)
+  Rigid toRelaxed;               // chart(s) -> chart(t) on this piece
+  double area = 0;               // parametric area (the same in both charts)
+  Vec2 centroid = Vec2::Zero();  // in the chart of s
+};
+
+struct OverlayOptions {
+  bool polygons = false;  // keep the piece polygons (chart of s, ccw); costs ~5 Vec2 per piece
+  // Two visits of (s, t) are the same piece if their chart changes have the same rotation and
+  // translations closer than this x (1 + |t|): they differ only by rounding along different
+  // paths inside s; different sheets differ by a cone's holonomy.
+  double sheetTolerance = 1e-8;
+  // The fill crosses a relaxed edge only where the piece touches it along more than this x the
+  // edge's length (overlay.cpp: shorter contacts are rounding slivers along edges of s).
+  double minCrossing = 1e-7;
+};
+
+struct OverlayPieces {
+  std::vector<OverlayPiece> pieces;   // grouped by M_- face
+  std::vector<Index> faceStart;       // pieces of s: [faceStart[s], faceStart[s + 1])
+  std::vector<Index> polygonStart;    // with options.polygons: vertices of piece k are
+  std::vector<Vec2> polygonVertices;  //   [polygonStart[k], polygonStart[k + 1])
+  // Piece edges on the relaxed boundary that are not edges of s: M_- boundary edges are straight
+  // only to DecimateOptions::straightCurveTolerance, so s may stick out by a sliver (diagnostic).
+  Index boundaryContacts = 0;
+  Index startFailures = 0;  // faces whose Psi triangle gave an empty first piece (0 expected)
+  Index extraSheets = 0;    // (s, t) met on more than one sheet
+  Index numPieces() const { return static_cast<Index>(pieces.size()); }
+};
+
+// Every piece s ∩ f(t): per face s, a flood fill over M_relaxed that starts at Psi_s's
+// triangle (it contains the image of s's barycenter) and crosses a relaxed edge wherever the
+// current piece has an edge on it (longer than options.minCrossing), composing the transitions. Each piece
+// is s clipped by the three edge lines of t brought into the chart of s; every inside/outside
+// decision is an exact orient2d on those coordinates. Pieces of zero area are dropped.
+// Checks (tests/decimate): the pieces of each relaxed triangle sum to its parametric area and
+// the pieces of each M_- triangle to its area, to 1e-9 relative.
+OverlayPieces buildOverlayPieces(const DecimatedMap& map, const OverlayOptions& options = {});
+
+// ---- E3: the energy of a map of M_- through the overlay (energy_e3.cpp) ----
+
+// What E3 needs per relaxed triangle t (paper Eq. (E2), (E3), k = 2): the relaxed map's
+// Jacobian J_t = R_t^T grad f_t (rows u, v of t's chart, columns the cross-field frame R_t of
+// the input triangle, as param::faceJacobian), the surface area A_t and the target edge length
+// h_t (H_t = I / h_t; the per-triangle sizing).
+struct E3Sizing {
+  std::vector<Eigen::Matrix2d> jacobian;
+  std::vector<double> area;
+  std::vector<double> edgeLength;
+};
+// From stage 3: `energy` = RelaxedMap::problem.energy, `edgeLength` = problem.faceEdgeLength,
+// J_t evaluated on the relaxed corner uv of `map.relaxed`.
+E3Sizing buildE3Sizing(const DecimatedMap& map, const param::Energy& energy,
+                       const std::vector<double>& edgeLength);
+
+// E3 of a map g of M_- (new corner positions `cornerUV`, c = 3s+i, each face in its chart):
+//   E3(g) = sum_pieces A_{t∩f(s)} || R grad g_s R^T J_t - H_t ||^2_alpha,
+// ||M||^2_alpha = alpha (M00^2 + M11^2) + (1 - alpha)(M01^2 + M10^2) (the 1/2 of E2 folded in,
+// as in energyE4), R the rotation of the piece's chart change chart(s) -> chart(t): the chain
+// rule of surface -> chart(t) -> chart(s) -> g, measured in t's frame (conjugation by a quarter
+// turn leaves ||.||_alpha unchanged). A_{t∩f(s)} = piece area x A_t / (parametric area of t).
+// For g = identity this is E2 of the relaxed map; for J_t = H_t it is E4.
+double energyE3(const DecimatedMap& map, const OverlayPieces& overlay,
+                const std::vector<Vec2>& cornerUV, const E3Sizing& sizing, double alpha = 0.5);
+
+// E3 of one face s as a quadratic form in its corner positions x = (u0, v0, u1, v1, u2, v2)
+// (the face's own M_- chart): E3_s(x) = 1/2 x^T hessian x + gradient^T x + constant, and
+// E3 = sum_s E3_s. The form only sees grad g_s, so it is invariant to a common translation of
+// the three corners (hessian and gradient vanish on it).
+struct E3FaceTerm {
+  Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
+  double constant = 0;
+  double value(const Eigen::Matrix<double, 6, 1>& x) const {
+    return 0.5 * x.dot(hessian * x) + gradient.dot(x) + constant;
+  }
+};
+std::vector<E3FaceTerm> e3FaceTerms(const DecimatedMap& map, const OverlayPieces& overlay,
+                                    const E3Sizing& sizing, double alpha = 0.5);
+// The same term for variables in another chart of the face, x' = scale * change(x) per corner
+// (e.g. the MIQP's consistent chart and domain scale): value'(x') = scale^2 value(x), which is
+// E3 of the problem scaled to `scale` x the grid density, as E4 scales on a scaled domain.
+E3FaceTerm inChart(const E3FaceTerm& term, const Rigid& change, double scale = 1.0);
 
 }  // namespace rmiq::decimate
