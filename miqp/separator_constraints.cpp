@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "miqp/separator_constraints.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "param/orientation.h"
@@ -62,13 +64,27 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
     if (round == opt.maxRounds) break;
     before = st.rows.size();
     st.rounds = round + 1;
-    const auto paths = separate::closeConePairs(seamlessMesh(minus, g, r.x), opt.search);
+    separate::SeparatorStats ss;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto paths = separate::closeConePairs(seamlessMesh(minus, g, r.x), opt.search, &ss);
+    const double searchSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     bool added = false;
+    Index newRows = 0;
     for (Separator& s : separatorConstraints(g, r.x, paths)) {
       if (!seen.insert(s.key).second) continue;
       st.rows.push_back(std::move(s.row));
-      ++st.pairs;
+      ++st.pairs, ++newRows;
       added = true;
+    }
+    if (opt.log) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "separators round %d: %lld paths (%lld new), %lld faces unfolded, %lld cones "
+                    "out of budget, %lld candidates, search %.2f s",
+                    round, (long long)ss.paths, (long long)newRows, (long long)ss.facesUnfolded,
+                    (long long)ss.budgetExhausted, (long long)ss.candidates, searchSeconds);
+      opt.log(line);
     }
     if (!added) break;
   }

@@ -4,6 +4,8 @@
 // larger component of the current difference), with the difference expressed in the chart
 // of the first cone through the transitions along the path (translations are variables).
 #pragma once
+#include <functional>
+#include <string>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,7 @@ std::vector<Separator> separatorConstraints(const GridProblem& problem, const so
 struct SeparatorStageOptions {
   separate::SeparatorOptions search;
   int maxRounds = 8;
+  std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)
 };
 struct SeparatorStage {
   std::vector<solver::LinearRow> rows;

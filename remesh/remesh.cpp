@@ -127,6 +127,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
       miqp::SeparatorStageOptions so;
       so.search = opt.separatorSearch;
       so.maxRounds = opt.maxSeparatorRounds;
+      so.log = opt.miqp.log;
       return miqp::computeSeparators(minus, g, so, opt.miqp.qp);
     });
   }

@@ -58,10 +58,6 @@ double segmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
   return (a + s * d - p).norm();
 }
 
-bool sameRigid(const Rigid& a, const Rigid& b, double eps) {
-  return a.r == b.r && (a.t - b.t).lpNorm<Eigen::Infinity>() <= eps;
-}
-
 enum class Outcome { Arrived, Cone, Boundary, Other, Continue };
 
 struct WalkResult {
@@ -278,8 +274,6 @@ std::vector<ConePath> closeConePairs(const SeamlessMesh& mesh, const SeparatorOp
     ctx.maxSteps = std::max<Index>(64, options.maxFaceVisits);
   }
 
-  std::vector<std::vector<Rigid>> copies(usable ? nf : 0);  // unfolded positions per face
-  std::vector<Index> touched;
   for (Index a = 0; a < nv && usable; ++a) {
     if (!mesh.cone[a]) continue;
     Index budget = options.maxFaceVisits;
@@ -303,12 +297,20 @@ std::vector<ConePath> closeConePairs(const SeamlessMesh& mesh, const SeparatorOp
         Vec2 q;
       };
       std::vector<Candidate> candidates;
-      std::deque<std::pair<Index, Rigid>> queue;
-      for (Index g : touched) copies[g].clear();
-      touched.clear();
-      queue.emplace_back(f, Rigid{});
-      copies[f].push_back(Rigid{});
-      touched.push_back(f);
+      // A face copy is unfolded with the window of directions from p through which it is
+      // seen (lo to hi counter-clockwise, less than pi apart): a straight path from p only
+      // continues through the part of an edge inside the window. Windows only shrink, so the
+      // unfolding cannot wind around another cone: without them, two cones close to each other
+      // generate copies translated by their small distance, without end (botijo at a coarse
+      // size: 20000 copies per cone of a 268-face mesh).
+      struct Unfolded {
+        Index face;
+        Rigid toStart;
+        Vec2 lo, hi;
+      };
+      if (!convex) continue;  // a degenerate corner: no straight path leaves a into f
+      std::deque<Unfolded> queue;
+      queue.push_back({f, Rigid{}, ea, eb});
       while (!queue.empty()) {
         if (budget <= 0) {
           exhausted = true;
@@ -316,8 +318,14 @@ std::vector<ConePath> closeConePairs(const SeamlessMesh& mesh, const SeparatorOp
         }
         --budget;
         ++stats.facesUnfolded;
-        const auto [g, toStart] = queue.front();
+        const Unfolded u = queue.front();
         queue.pop_front();
+        const Index g = u.face;
+        const Rigid& toStart = u.toStart;
+        // A direction d is in the window [lo, hi] (inclusive up to the tolerance).
+        auto inWindow = [&](const Vec2& d) {
+          return cross(u.lo, d) >= -ctx.eps * d.norm() && cross(d, u.hi) >= -ctx.eps * d.norm();
+        };
         const std::array<Vec2, 3> P = {toStart(mesh.uv[3 * g]), toStart(mesh.uv[3 * g + 1]),
                                        toStart(mesh.uv[3 * g + 2])};
         for (int i = 0; i < 3; ++i) {
@@ -329,6 +337,7 @@ std::vector<ConePath> closeConePairs(const SeamlessMesh& mesh, const SeparatorOp
           const Ray ray{p, d / len, len, ctx.eps};
           const Wedge w = classify(ray, p, mesh.uv[next(c)], mesh.uv[prev(c)]);
           if (w == Wedge::Outside || (w == Wedge::AlongSecond && hasCcwNeighbour)) continue;
+          if (!inWindow(d)) continue;
           bool known = false;
           for (const Candidate& k : candidates) known |= k.b == b && (k.q - P[i]).norm() <= ctx.eps;
           if (!known) candidates.push_back({b, P[i]});
@@ -339,14 +348,13 @@ std::vector<ConePath> closeConePairs(const SeamlessMesh& mesh, const SeparatorOp
           if (o == kInvalid) continue;
           const Vec2 &x = P[i], &y = P[(i + 1) % 3];
           if (!(segmentDistance(p, x, y) < radius) || outsideCorner(x, y)) continue;
-          const Rigid toStart2 = toStart.after(mesh.transition[h].inverse());
-          const Index g2 = o / 3;
-          bool seen = false;
-          for (const Rigid& r : copies[g2]) seen |= sameRigid(r, toStart2, ctx.eps);
-          if (seen) continue;
-          if (copies[g2].empty()) touched.push_back(g2);
-          copies[g2].push_back(toStart2);
-          queue.emplace_back(g2, toStart2);
+          // p sees the edge x -> y from inside the face: x - p is its clockwise end.
+          const Vec2 dx = x - p, dy = y - p;
+          if (!(cross(dx, dy) > ctx.eps * (dx.norm() + dy.norm()))) continue;  // p on its line
+          const Vec2 lo = cross(u.lo, dx) > 0 ? dx : u.lo;
+          const Vec2 hi = cross(dy, u.hi) > 0 ? dy : u.hi;
+          if (cross(lo, hi) < -ctx.eps * (lo.norm() + hi.norm())) continue;  // not seen
+          queue.push_back({o / 3, toStart.after(mesh.transition[h].inverse()), lo, hi});
         }
       }
 

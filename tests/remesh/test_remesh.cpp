@@ -172,16 +172,17 @@ TEST(Remesh, GreedyRoundingFoldsWhereRmiqStaysValid) {
 }
 
 // A size the surface cannot carry: the genus-3 plate (32 cones) at edge-rel 0.3 asks for a
-// handful of quads, fewer than its cones and handles need. The primal heuristic scales the
-// grid until the rounded map is valid; the result is valid and says so through stats.scale.
-TEST(Remesh, UnreachableSizeIsReportedAsALargerScale) {
+// handful of quads, fewer than its cones and handles need. The separators push the cones
+// apart (and the primal heuristic scales the grid if rounding still fails); the result is
+// valid with more quads than requested, and the stats say how many were asked for.
+TEST(Remesh, UnreachableSizeGivesAValidMeshWithMoreQuads) {
   const TriMesh mesh = examples::genus(3);
   const Timed x = run(mesh, fastOptions(0.3));
   const auto& r = x.r;
   expectValidRemesh(mesh, r, "genus3 edge-rel 0.3");
-  EXPECT_GT(r.stats.scale, 1.0);
-  EXPECT_GT(r.integer.stats.scaleSteps, 0);
-  EXPECT_GT(static_cast<double>(r.quads.numFaces()), r.stats.requestedQuads);
+  EXPECT_GE(r.stats.scale, 1.0);
+  EXPECT_GT(r.stats.requestedQuads, 0.0);
+  EXPECT_GT(static_cast<double>(r.quads.numFaces()), 4 * r.stats.requestedQuads);
   std::printf("[remesh] genus3 edge-rel 0.3: %d quads (requested %.0f), scale %.3g; %.2f s\n",
               static_cast<int>(r.quads.numFaces()), r.stats.requestedQuads, r.stats.scale,
               x.seconds);

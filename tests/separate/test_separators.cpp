@@ -276,14 +276,15 @@ TEST(Separators, BoundaryWithoutConesEmpty) {
 
 TEST(Separators, BoundaryCornerShadows) {
   // L shape: [0, 2]^2 without [1, 2]^2. The segment (0.5, 1.5) -> (1.5, 1) leaves the domain
-  // (the geodesic bends around the reflex corner (1, 1)): rejected. The segment
+  // (the geodesic bends around the reflex corner (1, 1)): not seen from a through the
+  // unfolded windows, so never a path. The segment
   // (0.5, 1.5) -> (1.5, 0.5) touches the corner and stays inside: found.
   Grid g = grid(4, 4, 0.5, [](int i, int j) { return i < 2 || j < 2; });
   const Index a = g.vertex(0.5, 1.5), b = g.vertex(1.5, 1), c = g.vertex(1.5, 0.5);
   g.mesh.cone[a] = g.mesh.cone[b] = 1;
   separate::SeparatorStats st;
   EXPECT_TRUE(separate::closeConePairs(g.mesh, {}, &st).empty());
-  EXPECT_GE(st.rejectedBoundary, 1);
+  EXPECT_EQ(st.paths, 0);
 
   g.mesh.cone[b] = 0;
   g.mesh.cone[c] = 1;
