@@ -4,6 +4,7 @@
 #include "decimate/decimate.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -18,6 +19,16 @@ namespace rmiq::decimate {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// Adds the seconds since the last call to `slot` (the stage timing breakdown in DecimateStats).
+struct Lap {
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  void operator()(double& slot) {
+    const auto now = std::chrono::steady_clock::now();
+    slot += std::chrono::duration<double>(now - last).count();
+    last = now;
+  }
+};
 
 inline Index nxt(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
 inline Index prv(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
@@ -483,6 +494,7 @@ RelaxedDomain buildRelaxedDomain(const ParamMesh& relaxed) {
 DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
                       const std::vector<Index>& featureVertices,
                       const std::vector<std::array<Index, 2>>& featureEdges, const DecimateOptions& options) {
+  Lap lap;
   DecimatedMap out;
   out.relaxed = buildRelaxedDomain(relaxed);
   const RelaxedDomain& rel = out.relaxed;
@@ -533,16 +545,20 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
     if (w.vhe[v] == kInvalid) w.fixed[v] = 1;  // unreferenced
   for (Index f = 0; f < F; ++f) st.relaxedArea += 0.5 * ((w.uv[f][1] - w.uv[f][0]).x() * (w.uv[f][2] - w.uv[f][0]).y() -
                                                        (w.uv[f][1] - w.uv[f][0]).y() * (w.uv[f][2] - w.uv[f][0]).x());
+  lap(st.seconds.setup);
   if (options.collapses) {
     for (int round = 0; round < options.maxRounds; ++round) {
       ++st.rounds;
       bool changed = false;
       while (w.collapsePass()) changed = true;
+      lap(st.seconds.collapses);
       if (options.delaunayFlips && w.flipPass()) changed = true;
+      lap(st.seconds.flips);
       if (!changed) break;
     }
   }
   if (options.splitIntegerCritical) w.splitIntegerCritical();
+  lap(st.seconds.splits);
 
   // ---- compact into the result ----
   const Index Vall = static_cast<Index>(w.vhe.size());
@@ -600,6 +616,7 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
     st.decimatedArea += 0.5 * ((q - p).x() * (r - p).y() - (q - p).y() * (r - p).x());
     if (orient2d(p, q, r) <= 0) ++st.flippedOrDegenerate;
   }
+  lap(st.seconds.output);
   return out;
 }
 

@@ -94,6 +94,13 @@ struct DecimateStats {
   Index walkFailures = 0;  // barycenter walks that ended on the boundary or ran out of steps
   double relaxedArea = 0, decimatedArea = 0;  // total parametric (signed) area
   Index flippedOrDegenerate = 0;              // of M_- (exact), 0 by construction
+  struct Seconds {
+    double setup = 0;      // relaxed domain (connectivity, transitions), fixed vertices, curves
+    double collapses = 0;  // the sorted collapse passes, Psi walks included
+    double flips = 0;      // Delaunay flip passes
+    double splits = 0;     // integer-critical splits
+    double output = 0;     // compaction, split vertices located, exact orientation check
+  } seconds;
 };
 
 struct DecimatedMap {
@@ -265,8 +272,13 @@ struct E3FaceTerm {
   Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
   double constant = 0;
+  // Evaluated at the corners minus their mean (the same value, translation invariance): charts
+  // far from the origin would otherwise cancel ~|x|^2 terms down to rounding.
   double value(const Eigen::Matrix<double, 6, 1>& x) const {
-    return 0.5 * x.dot(hessian * x) + gradient.dot(x) + constant;
+    const Vec2 mean = (x.segment<2>(0) + x.segment<2>(2) + x.segment<2>(4)) / 3.0;
+    Eigen::Matrix<double, 6, 1> y = x;
+    for (int c = 0; c < 3; ++c) y.segment<2>(2 * c) -= mean;
+    return 0.5 * y.dot(hessian * y) + gradient.dot(y) + constant;
   }
 };
 std::vector<E3FaceTerm> e3FaceTerms(const DecimatedMap& map, const OverlayPieces& overlay,
