@@ -226,16 +226,19 @@ struct OverlayPieces {
   Index boundaryContacts = 0;
   Index startFailures = 0;  // faces whose Psi triangle gave an empty first piece (0 expected)
   Index extraSheets = 0;    // (s, t) met on more than one sheet
+  // Worst relative difference between the pieces' total and the parametric area, over the M_-
+  // triangles and over the relaxed triangles: a missed or false piece shows here.
+  double minusAreaError = 0, relaxedAreaError = 0;
   Index numPieces() const { return static_cast<Index>(pieces.size()); }
 };
 
 // Every piece s ∩ f(t): per face s, a flood fill over M_relaxed that starts at Psi_s's
 // triangle (it contains the image of s's barycenter) and crosses a relaxed edge wherever the
-// current piece has an edge on it (longer than options.minCrossing), composing the transitions. Each piece
-// is s clipped by the three edge lines of t brought into the chart of s; every inside/outside
-// decision is an exact orient2d on those coordinates. Pieces of zero area are dropped.
-// Checks (tests/decimate): the pieces of each relaxed triangle sum to its parametric area and
-// the pieces of each M_- triangle to its area, to 1e-9 relative.
+// current piece has an edge on it (longer than options.minCrossing), composing the transitions.
+// Each piece is s clipped by the three edge lines of t brought into the chart of s; every
+// inside/outside decision is an exact orient2d on those coordinates. Pieces of zero area are
+// dropped. Checks (tests/decimate): the pieces of each relaxed triangle sum to its parametric area
+// and the pieces of each M_- triangle to its area, to 1e-9 relative.
 OverlayPieces buildOverlayPieces(const DecimatedMap& map, const OverlayOptions& options = {});
 
 // ---- E3: the energy of a map of M_- through the overlay (energy_e3.cpp) ----

@@ -10,6 +10,7 @@
 // happens in the chart of s, so s keeps its exact stored corners; t is brought there by the
 // inverse chart change (quarter turns exact, translations rounded).
 #include <algorithm>
+#include <cmath>
 
 #include "decimate/decimate.h"
 #include "mesh/predicates.h"
@@ -28,6 +29,9 @@ constexpr int kEdgeOfS = 3;
 
 double cross(const Vec2& a, const Vec2& b) {
   return a.x() * b.y() - a.y() * b.x();
+}
+double orientedTwiceArea(const Vec2* p) {
+  return cross(p[1] - p[0], p[2] - p[0]);
 }
 
 // Sutherland-Hodgman against the left half-plane of a -> b (label j). Vertices are kept or
@@ -174,6 +178,21 @@ OverlayPieces buildOverlayPieces(const DecimatedMap& map, const OverlayOptions& 
     }
   }
   ov.faceStart[F] = ov.numPieces();
+  // the area checks: the pieces tile both meshes
+  std::vector<double> relaxedSum(d.numFaces(), 0.0);
+  for (Index s = 0; s < F; ++s) {
+    double sum = 0;
+    for (Index p = ov.faceStart[s]; p < ov.faceStart[s + 1]; ++p) {
+      sum += ov.pieces[p].area;
+      relaxedSum[ov.pieces[p].relaxedFace] += ov.pieces[p].area;
+    }
+    const double a = 0.5 * orientedTwiceArea(&map.mesh.uv[3 * s]);
+    ov.minusAreaError = std::max(ov.minusAreaError, std::abs(sum - a) / std::abs(a));
+  }
+  for (Index t = 0; t < d.numFaces(); ++t) {
+    const double a = 0.5 * orientedTwiceArea(&d.uv[3 * t]);
+    ov.relaxedAreaError = std::max(ov.relaxedAreaError, std::abs(relaxedSum[t] - a) / std::abs(a));
+  }
   return ov;
 }
 

@@ -59,24 +59,6 @@ int main(int argc, char** argv) {
   const auto terms = decimate::e3FaceTerms(d, pieces, sizing, 0.5);
   const double secTerms =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t3).count();
-  std::vector<double> relaxedSum(d.relaxed.numFaces(), 0.0);
-  double worstMinus = 0, worstRelaxed = 0;
-  auto area = [](const Vec2* p) {
-    return 0.5 * ((p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x());
-  };
-  for (Index k = 0; k < d.numFaces(); ++k) {
-    double sum = 0;
-    for (Index p = pieces.faceStart[k]; p < pieces.faceStart[k + 1]; ++p) {
-      sum += pieces.pieces[p].area;
-      relaxedSum[pieces.pieces[p].relaxedFace] += pieces.pieces[p].area;
-    }
-    const double A = area(&d.mesh.uv[3 * k]);
-    worstMinus = std::max(worstMinus, std::abs(sum - A) / A);
-  }
-  for (Index t = 0; t < d.relaxed.numFaces(); ++t) {
-    const double A = area(&d.relaxed.uv[3 * t]);
-    worstRelaxed = std::max(worstRelaxed, std::abs(relaxedSum[t] - A) / A);
-  }
   double e3 = 0;
   for (Index k = 0; k < d.numFaces(); ++k) {
     Eigen::Matrix<double, 6, 1> x;
@@ -85,9 +67,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "overlay pieces %d | extra sheets %d | start failures %d | boundary contacts %d | area error "
-      "M_- %.2e "
-      "relaxed %.2e | %.3f s | E3 terms %.3f s | E3(identity) %.6g E2 %.6g\n",
+      "M_- %.2e relaxed %.2e | %.3f s | E3 terms %.3f s | E3(identity) %.6g E2 %.6g\n",
       pieces.numPieces(), pieces.extraSheets, pieces.startFailures, pieces.boundaryContacts,
-      worstMinus, worstRelaxed, secPieces, secTerms, e3, r.energy);
+      pieces.minusAreaError, pieces.relaxedAreaError, secPieces, secTerms, e3, r.energy);
   return 0;
 }

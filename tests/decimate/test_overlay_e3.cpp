@@ -132,6 +132,8 @@ TEST(DecimateOverlay, PiecesTileBothMeshes) {
     }
     EXPECT_LT(worstMinus, 1e-9);
     EXPECT_LT(worstRelaxed, 1e-9);
+    EXPECT_NEAR(ov.minusAreaError, worstMinus, 1e-15);  // the overlay's own report agrees
+    EXPECT_NEAR(ov.relaxedAreaError, worstRelaxed, 1e-15);
     std::printf(
         "[overlay] %s: %d relaxed, %d M_- faces, %d pieces, %d extra sheets, %d boundary contacts, "
         "worst "
