@@ -289,6 +289,9 @@ std::vector<E3FaceTerm> e3FaceTerms(const DecimatedMap& map, const OverlayPieces
 // The same term for variables in another chart of the face, x' = scale * change(x) per corner
 // (e.g. the MIQP's consistent chart and domain scale): value'(x') = scale^2 value(x), which is
 // E3 of the problem scaled to `scale` x the grid density, as E4 scales on a scaled domain.
+// In miqp::GridProblem terms: inChart(terms[f], g.chartChange[f], g.scale) over the variables
+// (g.u(w_i), g.v(w_i)), w_i = g.cornerWedge[3f + i], is the E3 block of face f, in place of the
+// E4 block that assembleFaceTerms adds (same 1/2 x^T Q x + c^T x + constant convention).
 E3FaceTerm inChart(const E3FaceTerm& term, const Rigid& change, double scale = 1.0);
 
 }  // namespace rmiq::decimate
