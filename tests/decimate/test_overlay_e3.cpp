@@ -280,3 +280,26 @@ TEST(DecimateE3, FaceTermsAreTheEnergy) {
     EXPECT_EQ(badChart, 0);
   }
 }
+
+TEST(DecimateOverlay, WithoutCollapsesEveryTriangleIsItsOwnPiece) {
+  // M_- = M_relaxed: every edge of s lies on a relaxed edge, the degenerate case of the
+  // clipping (neighbours touch s along whole edges); exactly one piece per triangle.
+  for (const std::string name : {"sphere", "torus", "cube", "disk"}) {
+    SCOPED_TRACE(name);
+    Case c{dtest::front(examples::byName(name)), {}, {}};
+    c.r = dtest::relax(c.f, 0.1);
+    decimate::DecimateOptions o;
+    o.collapses = false;
+    o.splitIntegerCritical = false;
+    c.d = decimate::decimate(c.r, c.f.conn, c.f.features, c.f.sing, o);
+    const decimate::OverlayPieces ov = decimate::buildOverlayPieces(c.d);
+    ASSERT_EQ(ov.numPieces(), c.d.numFaces());
+    for (Index s = 0; s < c.d.numFaces(); ++s) {
+      const decimate::OverlayPiece& p = ov.pieces[ov.faceStart[s]];
+      EXPECT_EQ(p.relaxedFace, s);
+      EXPECT_TRUE(p.toRelaxed.isIdentity());
+    }
+    EXPECT_EQ(ov.minusAreaError, 0.0);
+    EXPECT_EQ(ov.boundaryContacts, 0);
+  }
+}
