@@ -15,7 +15,6 @@ namespace rmiq::miqp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Fixes = std::vector<std::pair<Index, double>>;
 constexpr double kIntegral = 1e-7;  // a value this close to an integer counts as integral
 
 double secondsSince(Clock::time_point t0) {
@@ -36,8 +35,9 @@ struct Candidate {
   double objective = 0;
 };
 
-Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& sep, Fixes fixes,
+Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep, Fixes fixes,
                    const solver::Vector& x, const solver::QpOptions& qp, ActiveFaces* active) {
+  const GridProblem& g = red.problem;
   Candidate c;
   std::vector<char> fixed(g.numVariables(), 0);
   for (auto& [k, v] : fixes) fixed[k] = 1;
@@ -47,7 +47,7 @@ Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& s
       fixes.emplace_back(k, std::round(x[k]));
     }
   }
-  const solver::QpResult r = solveRelaxation(g, sep, fixes, qp, active);
+  const solver::QpResult r = solveRelaxation(red, sep, fixes, qp, active);
   if (!feasible(r)) return c;
   c.x = r.x;
   for (Index k : g.integerVariables)
@@ -60,23 +60,6 @@ Candidate finalize(const GridProblem& g, const std::vector<solver::LinearRow>& s
   return c;
 }
 
-// The equalities with `fixes` may determine an integer variable at a non-integer value (the
-// translations obey relations such as (I + R) t = integer around cones, a parity condition):
-// then no integer point exists below this node. Found exactly by the elimination.
-bool integerConflict(const GridProblem& g, const Fixes& fixes) {
-  std::vector<solver::LinearRow> rows = g.qp.equalities;
-  for (auto [k, v] : fixes) rows.push_back({{{k, 1.0}}, v});
-  const solver::AffineSubstitution sub = solver::eliminateEqualities(g.numVariables(), rows);
-  if (!sub.consistent) return true;
-  std::vector<char> free(g.numVariables(), 0);
-  for (int c = 0; c < sub.T.outerSize(); ++c)
-    for (solver::SparseMatrix::InnerIterator it(sub.T, c); it; ++it)
-      if (it.value() != 0) free[it.row()] = 1;
-  for (Index k : g.integerVariables)
-    if (!free[k] && std::fabs(sub.x0[k] - std::round(sub.x0[k])) > 1e-6) return true;
-  return false;
-}
-
 // Rounds the integer variables of x class by class (cones and feature vertices, iso-values,
 // translations), closest to an integer first, each to the nearest multiple of `step` that keeps
 // the equalities free of non-integer implied values (else the next nearest), re-solving the
@@ -84,9 +67,10 @@ bool integerConflict(const GridProblem& g, const Fixes& fixes) {
 // relations with coefficients such as (I - R90)^-1 = (I + R90) / 2, so rounding one at a time
 // can leave a later variable implied at a half-integer; on the lattice 2Z (step 2) such
 // relations only imply integers, at the price of moving the cones further.
-Candidate roundSequential(const GridProblem& g, const std::vector<solver::LinearRow>& sep,
+Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
                           const std::function<void(const std::string&)>& log, double step) {
+  const GridProblem& g = red.problem;
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
@@ -102,7 +86,7 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
     return rows;
   };
   if (!sep.empty()) {
-    const solver::QpResult r0 = solveRelaxation(g, withMargin(), fixes, qp, active);
+    const solver::QpResult r0 = solveRelaxation(red, withMargin(), fixes, qp, active);
     if (log)
       log(std::string("round: separators with rounding margin, relaxation ") +
           solver::toString(r0.status));
@@ -124,7 +108,7 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
       Fixes trial = fixes;
       for (size_t i = begin; i < end; ++i)
         trial.emplace_back(order[i].second, roundTo(x[order[i].second]));
-      if (!integerConflict(g, trial)) {
+      if (!integerConflict(red, trial)) {
         fixes = std::move(trial);
         continue;
       }
@@ -134,7 +118,7 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
         bool done = false;
         for (double c : {nearV, farV, 2 * nearV - farV, 2 * farV - nearV}) {
           fixes.emplace_back(k, c);
-          if (!integerConflict(g, fixes)) {
+          if (!integerConflict(red, fixes)) {
             done = true;
             break;
           }
@@ -150,14 +134,14 @@ Candidate roundSequential(const GridProblem& g, const std::vector<solver::Linear
       }
     }
     for (auto [k, v] : fixes) isFixed[k] = 1;
-    const solver::QpResult r = solveRelaxation(g, withMargin(), fixes, qp, active);
+    const solver::QpResult r = solveRelaxation(red, withMargin(), fixes, qp, active);
     if (log)
       log("round: class " + std::to_string(cls) + " fixed, relaxation " +
           solver::toString(r.status));
     if (!feasible(r)) return {};
     x = r.x;
   }
-  return finalize(g, sep, fixes, x, qp, active);
+  return finalize(red, sep, fixes, x, qp, active);
 }
 
 struct Node {
@@ -166,61 +150,6 @@ struct Node {
 };
 
 }  // namespace
-
-solver::QpResult solveRelaxation(const GridProblem& g,
-                                 const std::vector<solver::LinearRow>& separators,
-                                 const Fixes& fixes, const solver::QpOptions& qp,
-                                 ActiveFaces* active) {
-  solver::QuadraticProblem p = g.qp;
-  for (auto [k, v] : fixes) {
-    solver::LinearRow row;
-    row.terms = {{k, 1.0}};
-    row.rhs = v;
-    p.equalities.push_back(std::move(row));
-  }
-  const Index F = static_cast<Index>(g.orientationFaceStart.size()) - 1;
-  auto rowsOf = [&](const std::vector<char>& on) {
-    std::vector<solver::LinearRow> rows = separators;
-    for (Index f = 0; f < F; ++f)
-      if (on[f])
-        rows.insert(rows.end(), g.orientationRows.begin() + g.orientationFaceStart[f],
-                    g.orientationRows.begin() + g.orientationFaceStart[f + 1]);
-    return rows;
-  };
-  if (!active) {
-    p.inequalities = rowsOf(std::vector<char>(F, 1));
-    return solver::solveQp(p, qp);
-  }
-  // Lazy (paper Sec. 3.4): the constraints of the triangles that flipped are added and kept
-  // for later solves; a triangle whose constraints hold cannot flip, so this ends with a
-  // valid configuration, an infeasible subset (then the full set is infeasible too), or after
-  // maxRounds with every triangle constrained.
-  if (static_cast<Index>(active->face.size()) != F) active->face.assign(F, 0);
-  const solver::QpSession session(p, qp);
-  solver::QpResult r;
-  bool forceAll = false;
-  for (int round = 0;; ++round) {
-    const bool all = forceAll || round >= active->maxRounds;
-    r = session.solve(rowsOf(all ? std::vector<char>(F, 1) : active->face));
-    if (!(r.status == solver::QpStatus::Optimal ||
-          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0))) {
-      if (all) return r;
-      // A subset of the constraints cannot be infeasible when the whole set is not, but the
-      // interior point can misjudge a degenerate subset: the whole set decides.
-      forceAll = true;
-      continue;
-    }
-    const param::FlipCount flips = param::countFlips(g.cornerUV(r.x));
-    bool added = false;
-    for (Index f : flips.faces)
-      if (!active->face[f]) active->face[f] = 1, added = true;
-    if (flips.faces.empty() || all) return r;
-    if (!added) {  // constrained triangles flipped only by round-off: constrain every triangle
-      forceAll = true;
-      continue;
-    }
-  }
-}
 
 namespace {
 
@@ -241,7 +170,8 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   SearchResult out;
   const Index n = g.numVariables();
   ActiveFaces active;
-  const solver::QpResult root = solveRelaxation(g, sep, {}, opt.qp, &active);
+  const ReducedGrid red(g, opt.qp);
+  const solver::QpResult root = solveRelaxation(red, sep, {}, opt.qp, &active);
   ++st.nodes;
   if (!feasible(root)) {
     out.message = std::string("relaxation ") + solver::toString(root.status) + " " + root.message;
@@ -252,7 +182,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   out.rootBound = g.energy(root.x);
   Candidate& best = out.best;
   for (double step : {1.0, 2.0, 4.0}) {
-    best = roundSequential(g, sep, root.x, opt.qp, &active, opt.log, step);
+    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step);
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
@@ -282,11 +212,11 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
       r = root;
       firstNode = false;
     } else {
-      if (integerConflict(g, node.fixes)) {
+      if (integerConflict(red, node.fixes)) {
         ++st.infeasibleNodes;
         continue;
       }
-      r = solveRelaxation(g, sep, node.fixes, opt.qp, &active);
+      r = solveRelaxation(red, sep, node.fixes, opt.qp, &active);
       ++st.nodes;
     }
     if (!feasible(r)) {
@@ -315,7 +245,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     }
     std::sort(open.begin(), open.end());
     if (open.empty()) {
-      const Candidate cand = finalize(g, sep, node.fixes, r.x, opt.qp, &active);
+      const Candidate cand = finalize(red, sep, node.fixes, r.x, opt.qp, &active);
       ++st.nodes;
       if (cand.valid && (!best.valid || cand.objective < best.objective)) {
         best = cand;

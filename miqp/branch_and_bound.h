@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "miqp/grid_problem.h"
+#include "miqp/relaxation.h"
 
 namespace rmiq::miqp {
 
@@ -69,19 +70,5 @@ struct IntegerGridMap {
 IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
                                    const std::vector<solver::LinearRow>& separators,
                                    const MiqpOptions& options = {});
-
-// The orientation constraints in force for the lazy relaxations of one search: the faces
-// whose rows are included (grows as triangles flip; shared by all nodes).
-struct ActiveFaces {
-  std::vector<char> face;
-  int maxRounds = 12;  // then every triangle is constrained
-};
-
-// The QP relaxation of (P2) with some variables fixed (x_k = value) at the problem's scale:
-// all orientation constraints (active == nullptr) or lazily those of `active`.
-solver::QpResult solveRelaxation(const GridProblem& problem,
-                                 const std::vector<solver::LinearRow>& separators,
-                                 const std::vector<std::pair<Index, double>>& fixes,
-                                 const solver::QpOptions& qp, ActiveFaces* active = nullptr);
 
 }  // namespace rmiq::miqp

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "miqp/relaxation.h"
+
+#include <cmath>
+#include <map>
+
+#include "param/relaxed.h"
+
+namespace rmiq::miqp {
+namespace {
+
+solver::QpResult infeasible(const std::string& why) {
+  solver::QpResult r;
+  r.status = solver::QpStatus::Infeasible;
+  r.message = why;
+  return r;
+}
+
+// The fixes as rows in y; false if a fix contradicts a variable the equalities determine.
+bool reducedFixes(const ReducedGrid& red, const Fixes& fixes, std::vector<solver::LinearRow>& rows) {
+  for (auto [k, v] : fixes) {
+    solver::LinearRow row;
+    for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it)
+      if (it.value() != 0) row.terms.emplace_back(static_cast<Index>(it.col()), it.value());
+    row.rhs = v - red.sub.x0[k];
+    if (row.terms.empty()) {
+      if (std::fabs(row.rhs) > 1e-9 * std::max(1.0, std::fabs(v))) return false;
+      continue;
+    }
+    rows.push_back(std::move(row));
+  }
+  return true;
+}
+
+}  // namespace
+
+ReducedGrid::ReducedGrid(const GridProblem& g, const solver::QpOptions& qp) : problem(g) {
+  sub = solver::eliminateEqualities(g.numVariables(), g.qp.equalities, qp.pivotTolerance);
+  if (!sub.consistent) return;
+  Trows = sub.T;
+  const solver::SparseMatrix Tt = sub.T.transpose();
+  Q = (Tt * g.qp.Q * sub.T).pruned();
+  const solver::Vector Qx0 = g.qp.Q * sub.x0;
+  c = Tt * (g.qp.c + Qx0);
+  constant = 0.5 * sub.x0.dot(Qx0) + g.qp.c.dot(sub.x0);
+  orientationRows.reserve(g.orientationRows.size());
+  for (const solver::LinearRow& row : g.orientationRows) orientationRows.push_back(toReduced(row));
+}
+
+solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
+  std::map<Index, double> terms;
+  double rhs = row.rhs;
+  for (auto [k, a] : row.terms) {
+    rhs -= a * sub.x0[k];
+    for (decltype(Trows)::InnerIterator it(Trows, k); it; ++it) terms[static_cast<Index>(it.col())] += a * it.value();
+  }
+  solver::LinearRow out;
+  out.rhs = rhs;
+  for (auto [j, a] : terms)
+    if (a != 0) out.terms.emplace_back(j, a);
+  return out;
+}
+
+solver::QpResult solveRelaxation(const ReducedGrid& red, const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp, ActiveFaces* active) {
+  const GridProblem& g = red.problem;
+  if (!red.sub.consistent) return infeasible("the equalities contradict each other");
+  solver::QuadraticProblem p;
+  p.Q = red.Q;
+  p.c = red.c;
+  if (!reducedFixes(red, fixes, p.equalities)) return infeasible("a fix contradicts the equalities");
+  std::vector<solver::LinearRow> reducedSeparators;
+  reducedSeparators.reserve(separators.size());
+  for (const solver::LinearRow& row : separators) reducedSeparators.push_back(red.toReduced(row));
+  const Index F = static_cast<Index>(g.orientationFaceStart.size()) - 1;
+  auto rowsOf = [&](const std::vector<char>& on) {
+    std::vector<solver::LinearRow> rows = reducedSeparators;
+    for (Index f = 0; f < F; ++f)
+      if (on[f])
+        rows.insert(rows.end(), red.orientationRows.begin() + g.orientationFaceStart[f],
+                    red.orientationRows.begin() + g.orientationFaceStart[f + 1]);
+    return rows;
+  };
+  auto toFull = [&](solver::QpResult r) {
+    if (r.x.size() == red.numReduced()) r.x = red.toFull(r.x);
+    r.objective += red.constant;
+    return r;
+  };
+  if (!active) {
+    p.inequalities = rowsOf(std::vector<char>(F, 1));
+    return toFull(solver::solveQp(p, qp));
+  }
+  // Lazy (paper Sec. 3.4): the constraints of the triangles that flipped are added and kept
+  // for later solves; a triangle whose constraints hold cannot flip, so this ends with a
+  // valid configuration, an infeasible subset (then the full set is infeasible too), or after
+  // maxRounds with every triangle constrained.
+  if (static_cast<Index>(active->face.size()) != F) active->face.assign(F, 0);
+  const solver::QpSession session(p, qp);
+  solver::QpResult r;
+  bool forceAll = false;
+  for (int round = 0;; ++round) {
+    const bool all = forceAll || round >= active->maxRounds;
+    r = toFull(session.solve(rowsOf(all ? std::vector<char>(F, 1) : active->face)));
+    if (!(r.status == solver::QpStatus::Optimal ||
+          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0))) {
+      if (all) return r;
+      // A subset of the constraints cannot be infeasible when the whole set is not, but the
+      // interior point can misjudge a degenerate subset: the whole set decides.
+      forceAll = true;
+      continue;
+    }
+    const param::FlipCount flips = param::countFlips(g.cornerUV(r.x));
+    bool added = false;
+    for (Index f : flips.faces)
+      if (!active->face[f]) active->face[f] = 1, added = true;
+    if (flips.faces.empty() || all) return r;
+    if (!added) {  // constrained triangles flipped only by round-off: constrain every triangle
+      forceAll = true;
+      continue;
+    }
+  }
+}
+
+solver::QpResult solveRelaxation(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp, ActiveFaces* active) {
+  return solveRelaxation(ReducedGrid(g, qp), separators, fixes, qp, active);
+}
+
+bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
+  if (!red.sub.consistent) return true;
+  std::vector<solver::LinearRow> rows;
+  if (!reducedFixes(red, fixes, rows)) return true;
+  const Index m = red.numReduced();
+  const solver::AffineSubstitution sub = solver::eliminateEqualities(m, rows);
+  if (!sub.consistent) return true;
+  // y = T2 z + y0: x_k = T_k y + x0_k is determined when T_k T2 = 0.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> T2 = sub.T;
+  for (Index k : red.problem.integerVariables) {
+    std::map<Index, double> free;
+    double value = red.sub.x0[k];
+    for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it) {
+      value += it.value() * sub.x0[it.col()];
+      for (decltype(T2)::InnerIterator jt(T2, it.col()); jt; ++jt) free[jt.col()] += it.value() * jt.value();
+    }
+    bool determined = true;
+    for (auto [l, a] : free) determined &= std::fabs(a) <= 1e-12;
+    if (determined && std::fabs(value - std::round(value)) > 1e-6) return true;
+  }
+  return false;
+}
+
+}  // namespace rmiq::miqp
