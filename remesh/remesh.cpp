@@ -196,13 +196,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     });
 
     if (opt.untangle) {
-      Index before = 0;
-      for (Index f = 0; f < out.quads.numFaces(); ++f)
-        before += out.quads.degree(f) == 4 && !(verify::quadScaledJacobian(out.quads, f) > 0);
-      if (before) {
-        st.foldedBeforeUntangling = before;
-        timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });
-      }
+      const UntangleResult u =
+          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });
+      st.foldedBeforeUntangling = u.foldedBefore;
+      if (opt.miqp.log && u.foldedBefore)
+        opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) + " folded or flipped quads -> " +
+                     std::to_string(u.foldedAfter) + " (" + std::to_string(u.moves) + " moves)");
     }
 
     // ---- stage 9: verification ----
@@ -218,6 +217,11 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     if (!ex.stats.complete())
       out.message += std::to_string(ex.stats.unclosedFaces) + " unclosed faces; ";
     for (const std::string& r : out.quadCheck.reasons) out.message += r + "; ";
+    if (opt.miqp.log)
+      opt.miqp.log("attempt " + std::to_string(attempt + 1) + " at scale " +
+                   std::to_string(st.scale) + ": " + std::to_string(out.quads.numFaces()) +
+                   " quads, " + std::to_string(st.foldedBeforeUntangling) +
+                   " folded before untangling; " + (out.valid ? "valid" : out.message));
     if (out.valid || !out.mapCheck.valid) break;
     if (static_cast<double>(out.quads.numFaces()) * 2 > opt.miqp.maxQuads)
       break;  // refining would exceed the quad budget

@@ -2,25 +2,54 @@
 #include "remesh/untangle.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "verify/bvh.h"
 #include "verify/quad_check.h"
 
 namespace rmiq::remesh {
+namespace {
 
-Index untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOptions& opt) {
-  auto folded = [&] {
-    std::vector<Index> out;
-    for (Index f = 0; f < q.numFaces(); ++f)
-      if (q.degree(f) == 4 && !(verify::quadScaledJacobian(q, f) > 0)) out.push_back(f);
-    return out;
+struct Surface {
+  explicit Surface(const TriMesh& m) : bvh(triangles(m)), diagonal(boundingBoxDiagonal(m.positions)) {}
+  static std::vector<verify::Triangle3> triangles(const TriMesh& m) {
+    std::vector<verify::Triangle3> t;
+    t.reserve(m.faces.size());
+    for (const auto& f : m.faces) t.push_back({m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]});
+    return t;
+  }
+  verify::TriangleBvh bvh;
+  double diagonal;
+  Vec3 project(const Vec3& p) const { return bvh.closest(p).point; }
+};
+
+// The quality of a quad: its scaled Jacobian, or below -1 if it is turned against the surface
+// (the verifier's test).
+double quadQuality(const PolyMesh& q, Index f, const Surface& s) {
+  if (q.degree(f) != 4) return 1;
+  const double sj = verify::quadScaledJacobian(q, f);
+  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal)) return -2 + 0.5 * std::max(-1.0, std::min(1.0, sj));
+  return sj;
+}
+
+}  // namespace
+
+UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOptions& opt) {
+  UntangleResult res;
+  const Surface s(surface);
+  const Index V = q.numVertices(), F = q.numFaces();
+  std::vector<double> quality(F);
+  for (Index f = 0; f < F; ++f) quality[f] = quadQuality(q, f, s);
+  auto count = [&](double below) {
+    return static_cast<Index>(std::count_if(quality.begin(), quality.end(), [&](double x) { return !(x > below); }));
   };
-  std::vector<Index> bad = folded();
-  if (bad.empty()) return 0;
-  // vertex neighbours along quad edges, and the boundary vertices (kept fixed)
-  const Index V = q.numVertices();
+  res.badBefore = count(opt.targetQuality), res.foldedBefore = count(0);
+  res.badAfter = res.badBefore, res.foldedAfter = res.foldedBefore;
+  if (res.foldedBefore == 0) return res;
+
+  // Quads and edge neighbours per vertex; boundary vertices stay where they are.
   std::vector<std::vector<Index>> nbr(V), faceOf(V);
-  for (Index f = 0; f < q.numFaces(); ++f) {
+  for (Index f = 0; f < F; ++f) {
     const Index* c = q.face(f);
     const Index d = q.degree(f);
     for (Index i = 0; i < d; ++i) {
@@ -31,10 +60,8 @@ Index untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOpt
   std::vector<char> boundary(V, 0);
   for (Index v = 0; v < V; ++v) {
     std::sort(nbr[v].begin(), nbr[v].end());
-    // an interior vertex sees each neighbour twice (two quads per edge)
-    for (size_t i = 0; i < nbr[v].size(); ++i) {
-      const size_t j = i + 1;
-      if (j < nbr[v].size() && nbr[v][j] == nbr[v][i]) {
+    for (size_t i = 0; i < nbr[v].size(); ++i) {  // an interior vertex sees each neighbour twice
+      if (i + 1 < nbr[v].size() && nbr[v][i + 1] == nbr[v][i]) {
         ++i;
         continue;
       }
@@ -42,31 +69,69 @@ Index untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOpt
     }
     nbr[v].erase(std::unique(nbr[v].begin(), nbr[v].end()), nbr[v].end());
   }
-  std::vector<char> move(V, 0);
-  for (Index f : bad)
-    for (Index i = 0; i < q.degree(f); ++i) move[q.face(f)[i]] = 1;
-  for (int r = 0; r < opt.ringGrowth; ++r) {
-    std::vector<char> next = move;
+
+  std::vector<char> movable(V, 0);
+  auto markBad = [&] {
+    for (Index f = 0; f < F; ++f)
+      if (!(quality[f] > opt.targetQuality))
+        for (Index i = 0; i < q.degree(f); ++i) movable[q.face(f)[i]] = 1;
+  };
+  auto grow = [&] {
+    std::vector<char> next = movable;
     for (Index v = 0; v < V; ++v)
-      if (move[v])
+      if (movable[v])
         for (Index w : nbr[v]) next[w] = 1;
-    move.swap(next);
-  }
-  std::vector<verify::Triangle3> tris;
-  for (const auto& t : surface.faces)
-    tris.push_back({surface.positions[t[0]], surface.positions[t[1]], surface.positions[t[2]]});
-  const verify::TriangleBvh bvh(std::move(tris));
-  for (int it = 0; it < opt.iterations; ++it) {
-    std::vector<Vec3> next = q.positions;
+    movable.swap(next);
+  };
+  auto worstAround = [&](Index v) {
+    double w = std::numeric_limits<double>::infinity();
+    for (Index f : faceOf[v]) w = std::min(w, quality[f]);
+    return w;
+  };
+  markBad();
+  int rings = 0;
+  for (int sweep = 0; sweep < opt.sweeps && res.badAfter > 0; ++sweep) {
+    bool improved = false;
     for (Index v = 0; v < V; ++v) {
-      if (!move[v] || boundary[v] || nbr[v].empty()) continue;
-      Vec3 avg = Vec3::Zero();
+      if (!movable[v] || boundary[v] || nbr[v].empty()) continue;
+      const double current = worstAround(v);
+      if (current > opt.targetQuality) continue;
+      Vec3 avg = Vec3::Zero(), centroid = Vec3::Zero();
       for (Index w : nbr[v]) avg += q.positions[w];
-      next[v] = bvh.closest(avg / static_cast<double>(nbr[v].size())).point;
+      avg /= static_cast<double>(nbr[v].size());
+      for (Index f : faceOf[v])
+        for (Index i = 0; i < q.degree(f); ++i) centroid += q.positions[q.face(f)[i]];
+      centroid /= static_cast<double>(4 * faceOf[v].size());
+      const Vec3 p = q.positions[v];
+      std::vector<Vec3> candidates = {avg, 0.5 * (p + avg), 0.75 * p + 0.25 * avg, centroid,
+                                      0.5 * (p + centroid), p + 1.5 * (avg - p)};
+      for (Index w : nbr[v]) candidates.push_back(0.5 * (p + q.positions[w]));
+      double best = current;
+      Vec3 bestPos = p;
+      std::vector<double> bestQ;
+      for (const Vec3& c : candidates) {
+        q.positions[v] = s.project(c);
+        std::vector<double> qs;
+        double worst = std::numeric_limits<double>::infinity();
+        for (Index f : faceOf[v]) qs.push_back(quadQuality(q, f, s)), worst = std::min(worst, qs.back());
+        if (worst > best + 1e-9) best = worst, bestPos = q.positions[v], bestQ = std::move(qs);
+      }
+      q.positions[v] = bestPos;
+      if (bestQ.empty()) continue;
+      for (size_t k = 0; k < faceOf[v].size(); ++k) quality[faceOf[v][k]] = bestQ[k];
+      ++res.moves;
+      improved = true;
     }
-    q.positions.swap(next);
+    res.badAfter = count(opt.targetQuality);
+    if (!improved) {
+      if (rings >= opt.ringGrowth || count(0) == 0) break;
+      ++rings;
+      grow();
+    }
+    markBad();
   }
-  return static_cast<Index>(folded().size());
+  res.badAfter = count(opt.targetQuality), res.foldedAfter = count(0);
+  return res;
 }
 
 }  // namespace rmiq::remesh

@@ -120,6 +120,32 @@ double quadScaledJacobian(const PolyMesh& q, Index f) {
   return sj;
 }
 
+bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, double diagonal) {
+  const Index* v = q.face(f);
+  Vec3 area = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 a = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
+    const Vec3 b = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
+    area += a.cross(b);
+  }
+  const Vec3 c = faceCentroid(q, f);
+  const ClosestHit hit = surface.closest(c);
+  const Triangle3& tri = surface.triangle(hit.triangle);
+  const Vec3 triNormal = (tri.b - tri.a).cross(tri.c - tri.a);
+  if (strictlyInside(hit.point, tri, triNormal))  // no ties possible: that triangle's normal
+    return area.dot(triNormal) < 0;
+  const double tieTol = hit.distanceSquared * (1 + 1e-10) + 1e-24 * diagonal * diagonal;
+  std::vector<Index> ties;
+  surface.within(c, tieTol, ties);
+  Vec3 normal = Vec3::Zero();
+  for (Index k : ties) {
+    const Triangle3& tr = surface.triangle(k);
+    const Vec3 nk = (tr.b - tr.a).cross(tr.c - tr.a);
+    if (nk.norm() > 0) normal += nk.normalized();
+  }
+  return area.dot(normal) < 0;
+}
+
 QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
                               const QuadCheckOptions& options) {
   QuadCheckReport r;
@@ -236,32 +262,7 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     // Flipped quads: vector area against the reference (pseudo-)normal at the closest point.
     std::vector<char> flipped(q.numFaces(), 0);
     parallelFor(q.numFaces(), options.threads, [&](long f) {
-      if (q.degree(f) != 4) return;
-      const Index* v = q.face(f);
-      Vec3 area = Vec3::Zero();
-      for (int i = 0; i < 4; ++i) {
-        const Vec3 a = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
-        const Vec3 b = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
-        area += a.cross(b);
-      }
-      const Vec3 c = faceCentroid(q, f);
-      const ClosestHit hit = refBvh.closest(c);
-      const Triangle3& tri = refBvh.triangle(hit.triangle);
-      const Vec3 triNormal = (tri.b - tri.a).cross(tri.c - tri.a);
-      if (strictlyInside(hit.point, tri, triNormal)) {  // no ties possible: that triangle's normal
-        flipped[f] = area.dot(triNormal) < 0;
-        return;
-      }
-      const double tieTol = hit.distanceSquared * (1 + 1e-10) + 1e-24 * refDiag * refDiag;
-      std::vector<Index> ties;
-      refBvh.within(c, tieTol, ties);
-      Vec3 normal = Vec3::Zero();
-      for (Index k : ties) {
-        const Triangle3& tr = refBvh.triangle(k);
-        const Vec3 nk = (tr.b - tr.a).cross(tr.c - tr.a);
-        if (nk.norm() > 0) normal += nk.normalized();
-      }
-      flipped[f] = area.dot(normal) < 0;
+      if (q.degree(f) == 4) flipped[f] = quadAgainstSurface(q, f, refBvh, refDiag);
     });
     r.flippedQuads = static_cast<Index>(std::count(flipped.begin(), flipped.end(), 1));
 

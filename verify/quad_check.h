@@ -10,6 +10,7 @@
 
 #include "mesh/meshes.h"
 #include "mesh/topology.h"
+#include "verify/bvh.h"
 
 namespace rmiq::verify {
 
@@ -51,6 +52,10 @@ struct QuadCheckReport {
 // Scaled Jacobian of quad f: the minimum over its corners of the corner's normalized cross
 // product against the quad's average normal (<= 0: folded). The definition `checkQuadMesh` uses.
 double quadScaledJacobian(const PolyMesh& quads, Index f);
+
+// Quad f turned against the surface: its vector area against the (pseudo-)normal of the
+// surface at the point closest to its centroid. `diagonal`: of the surface's bounding box (ties).
+bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface, double diagonal);
 
 QuadCheckReport checkQuadMesh(const PolyMesh& quads, const TriMesh* reference,
                               const QuadCheckOptions& options = {});
