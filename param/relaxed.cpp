@@ -219,7 +219,7 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn, cons
       if (!faceDone[f]) continue;
       const TriangleConstraints tc =
           orientationConstraints(mesh, layout, p.vars, f, p.faceEdgeLength[f], options.orientation);
-      if (session.solve(tc.rows).status == solver::QpStatus::Optimal) continue;
+      if (session.feasibleWithEqualities(tc.rows)) continue;
       ++culprits;
       for (int i = 0; i < 3; ++i) {
         const Index w = layout.cornerWedge[3 * f + i];

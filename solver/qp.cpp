@@ -74,6 +74,7 @@ struct QpSession::Impl {
   // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable Eigen::MatrixXd cachedZ;
+  mutable Eigen::SparseMatrix<double, Eigen::RowMajor> Trows;  // T by rows, built on first use
 };
 
 namespace {
@@ -106,6 +107,37 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt) : impl_(st
 QpSession::~QpSession() = default;
 
 QpResult solveQp(const QuadraticProblem& p, const QpOptions& opt) { return QpSession(p, opt).solve(p.inequalities); }
+
+bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const {
+  const Impl& m = *impl_;
+  if (!m.sub.consistent) return false;
+  if (m.Trows.rows() != m.sub.T.rows()) m.Trows = m.sub.T;
+  std::vector<Index> local(m.sub.numFree(), kInvalid);
+  Index k = 0;
+  QuadraticProblem q;
+  for (const LinearRow& row : rows) {
+    LinearRow r;
+    r.rhs = row.rhs;
+    for (auto [v, a] : row.terms) {
+      r.rhs -= a * m.sub.x0[v];
+      for (decltype(m.Trows)::InnerIterator it(m.Trows, v); it; ++it) {
+        Index& l = local[it.col()];
+        if (l == kInvalid) l = k++;
+        r.terms.emplace_back(l, a * it.value());
+      }
+    }
+    q.inequalities.push_back(std::move(r));
+  }
+  if (k == 0) {
+    for (const LinearRow& r : q.inequalities)
+      if (r.rhs > 1e-12 * std::max(1.0, std::fabs(r.rhs))) return false;
+    return true;
+  }
+  q.Q.resize(k, k);
+  q.Q.setIdentity();
+  q.c = Vector::Zero(k);
+  return solveQp(q, m.opt).status == QpStatus::Optimal;
+}
 
 QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
   QpResult r = solve(inequalities, true);

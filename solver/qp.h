@@ -65,6 +65,11 @@ class QpSession {
   explicit QpSession(const QuadraticProblem& equalityPart, const QpOptions& options = {});
   ~QpSession();
   QpResult solve(const std::vector<LinearRow>& inequalities) const;
+  // Whether `inequalities` can hold together with the equalities. The rows reach only the
+  // free variables of their terms (x = T y + x0) and every other free variable is
+  // unconstrained, so a QP over those few variables decides: microseconds for the rows of
+  // one triangle instead of a solve over the whole mesh.
+  bool feasibleWithEqualities(const std::vector<LinearRow>& inequalities) const;
 
  private:
   QpResult solve(const std::vector<LinearRow>& inequalities, bool allowLowRank) const;
