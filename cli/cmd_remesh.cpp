@@ -119,6 +119,10 @@ Runner addRemeshCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")
       ->capture_default_str();
+  sub->add_option("--critical-angle", args->options.decimate.criticalAngleDeg,
+                  "Split an edge of every triangle of M_- with three singular vertices whose "
+                  "opposite angle exceeds this (degrees; 0: every such triangle)")
+      ->capture_default_str();
   sub->add_option("--ablation", args->ablation,
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));

@@ -76,13 +76,20 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
   // it by up to step/2 times their coefficients, so the relaxations of the rounding ask for
   // that much more on the integers not fixed yet: rounding them then keeps every separator.
-  std::vector<char> isInt(g.numVariables(), 0), isFixed(g.numVariables(), 0);
-  for (Index k : g.integerVariables) isInt[k] = 1;
+  // The coefficients are those of the branch variables (the row in the reduced variables):
+  // the implied integers move with them.
+  std::vector<char> isFixed(g.numVariables(), 0), isBranchY(red.numReduced(), 0);
+  for (Index k : red.branchVariables) isBranchY[red.sub.freeOf[k]] = 1;
+  std::vector<solver::LinearRow> reducedSep;
+  for (const solver::LinearRow& row : sep) reducedSep.push_back(red.toReduced(row));
   auto withMargin = [&] {
+    std::vector<char> fixedY(red.numReduced(), 0);
+    for (Index k : red.branchVariables)
+      if (isFixed[k]) fixedY[red.sub.freeOf[k]] = 1;
     std::vector<solver::LinearRow> rows = sep;
-    for (solver::LinearRow& row : rows)
-      for (auto [k, a] : row.terms)
-        if (isInt[k] && !isFixed[k]) row.rhs += 0.5 * step * std::fabs(a);
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (auto [j, b] : reducedSep[i].terms)
+        if (isBranchY[j] && !fixedY[j]) rows[i].rhs += 0.5 * step * std::fabs(b);
     return rows;
   };
   if (!sep.empty()) {
@@ -95,10 +102,10 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
   }
   for (int cls = 0; cls < 3; ++cls) {
     std::vector<std::pair<double, Index>> order;
-    for (size_t i = 0; i < g.integerVariables.size(); ++i) {
-      if (g.integerClass[i] != cls) continue;
-      const double v = x[g.integerVariables[i]];
-      order.emplace_back(std::fabs(v - roundTo(v)), g.integerVariables[i]);
+    for (size_t i = 0; i < red.branchVariables.size(); ++i) {
+      if (red.branchClass[i] != cls) continue;
+      const double v = x[red.branchVariables[i]];
+      order.emplace_back(std::fabs(v - roundTo(v)), red.branchVariables[i]);
     }
     std::sort(order.begin(), order.end());
     // Chunks of the class are fixed at once; a chunk that implies a non-integer value is
@@ -135,9 +142,17 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     }
     for (auto [k, v] : fixes) isFixed[k] = 1;
     const solver::QpResult r = solveRelaxation(red, withMargin(), fixes, qp, active);
-    if (log)
-      log("round: class " + std::to_string(cls) + " fixed, relaxation " +
-          solver::toString(r.status));
+    if (log) {
+      std::string why;
+      if (!feasible(r)) {
+        why = ": " + std::to_string(violatedDeterminedRows(red, fixes, g.orientationRows)) +
+              " orientation rows and " +
+              std::to_string(violatedDeterminedRows(red, fixes, withMargin())) +
+              " separators fixed by the rounding are violated";
+      }
+      log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
+          "), relaxation " + solver::toString(r.status) + why);
+    }
     if (!feasible(r)) return {};
     x = r.x;
   }
@@ -171,6 +186,10 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   const Index n = g.numVariables();
   ActiveFaces active;
   const ReducedGrid red(g, opt.qp);
+  if (opt.log)
+    opt.log(std::to_string(red.branchVariables.size()) + " of " +
+            std::to_string(g.integerVariables.size()) + " integer variables to branch on, " +
+            (red.latticeExact ? "the others follow as integers" : "with parity conditions"));
   const solver::QpResult root = solveRelaxation(red, sep, {}, opt.qp, &active);
   ++st.nodes;
   if (!feasible(root)) {
@@ -234,14 +253,14 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     for (auto& [k, v] : node.fixes) fixed[k] = 1;
     Fixes integral;
     std::vector<std::tuple<int, double, Index>> open;  // (class, distance to an integer, variable)
-    for (size_t i = 0; i < g.integerVariables.size(); ++i) {
-      const Index k = g.integerVariables[i];
+    for (size_t i = 0; i < red.branchVariables.size(); ++i) {
+      const Index k = red.branchVariables[i];
       if (fixed[k]) continue;
       const double d = std::fabs(r.x[k] - std::round(r.x[k]));
       if (d <= kIntegral)
         integral.emplace_back(k, std::round(r.x[k]));
       else
-        open.emplace_back(g.integerClass[i], d, k);
+        open.emplace_back(red.branchClass[i], d, k);
     }
     std::sort(open.begin(), open.end());
     if (open.empty()) {

@@ -35,9 +35,29 @@ bool reducedFixes(const ReducedGrid& red, const Fixes& fixes, std::vector<solver
 }  // namespace
 
 ReducedGrid::ReducedGrid(const GridProblem& g, const solver::QpOptions& qp) : problem(g) {
-  sub = solver::eliminateEqualities(g.numVariables(), g.qp.equalities, qp.pivotTolerance);
+  constexpr int kPriority[3] = {3, 2, 1};  // class 0 cones, 1 iso-values, 2 translations
+  std::vector<int> priority(g.numVariables(), 0);
+  for (size_t i = 0; i < g.integerVariables.size(); ++i)
+    priority[g.integerVariables[i]] = kPriority[g.integerClass[i]];
+  sub = solver::eliminateEqualities(g.numVariables(), g.qp.equalities, qp.pivotTolerance, &priority);
   if (!sub.consistent) return;
   Trows = sub.T;
+  std::vector<char> freeInteger(sub.numFree(), 0);
+  for (size_t i = 0; i < g.integerVariables.size(); ++i) {
+    const Index k = g.integerVariables[i];
+    if (sub.freeOf[k] == kInvalid) continue;
+    freeInteger[sub.freeOf[k]] = 1;
+    branchVariables.push_back(k);
+    branchClass.push_back(g.integerClass[i]);
+  }
+  auto integral = [](double v) { return std::fabs(v - std::round(v)) <= 1e-9 * std::max(1.0, std::fabs(v)); };
+  for (Index k : g.integerVariables) {
+    if (sub.freeOf[k] != kInvalid) continue;
+    bool exact = integral(sub.x0[k]);
+    for (decltype(Trows)::InnerIterator it(Trows, k); it && exact; ++it)
+      exact = freeInteger[it.col()] && integral(it.value());
+    latticeExact &= exact;
+  }
   const solver::SparseMatrix Tt = sub.T.transpose();
   Q = (Tt * g.qp.Q * sub.T).pruned();
   const solver::Vector Qx0 = g.qp.Q * sub.x0;
@@ -128,6 +148,11 @@ solver::QpResult solveRelaxation(const GridProblem& g, const std::vector<solver:
 
 bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
   if (!red.sub.consistent) return true;
+  if (red.latticeExact) {  // integral fixes of branch variables imply integers everywhere
+    bool onBranchVariables = true;
+    for (auto [k, v] : fixes) onBranchVariables &= red.sub.freeOf[k] != kInvalid && v == std::round(v);
+    if (onBranchVariables) return false;
+  }
   std::vector<solver::LinearRow> rows;
   if (!reducedFixes(red, fixes, rows)) return true;
   const Index m = red.numReduced();
@@ -147,6 +172,29 @@ bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
     if (determined && std::fabs(value - std::round(value)) > 1e-6) return true;
   }
   return false;
+}
+
+Index violatedDeterminedRows(const ReducedGrid& red, const Fixes& fixes,
+                             const std::vector<solver::LinearRow>& rows) {
+  std::vector<solver::LinearRow> fixRows;
+  if (!reducedFixes(red, fixes, fixRows)) return -1;
+  const solver::AffineSubstitution sub = solver::eliminateEqualities(red.numReduced(), fixRows);
+  if (!sub.consistent) return -1;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> T2 = sub.T;
+  Index violated = 0;
+  for (const solver::LinearRow& full : rows) {
+    const solver::LinearRow row = red.toReduced(full);
+    std::map<Index, double> free;
+    double value = 0;
+    for (auto [j, a] : row.terms) {
+      value += a * sub.x0[j];
+      for (decltype(T2)::InnerIterator jt(T2, j); jt; ++jt) free[jt.col()] += a * jt.value();
+    }
+    bool determined = true;
+    for (auto [l, a] : free) determined &= std::fabs(a) <= 1e-12;
+    violated += determined && value < row.rhs - 1e-9;
+  }
+  return violated;
 }
 
 }  // namespace rmiq::miqp

@@ -34,6 +34,15 @@ struct ReducedGrid {
   solver::Vector c;                                    // T' (c + Q x0)
   double constant = 0;                                 // 1/2 x0' Q x0 + c' x0
   std::vector<solver::LinearRow> orientationRows;      // g.orientationRows in y
+  // The integer variables to branch on and round: those the elimination left free. Pivots
+  // are chosen among continuous variables first, then translations, iso-values, cones, so an
+  // eliminated integer variable is an integer combination of free integer variables (with
+  // unit pivots, integer coefficients): it is integral once they are. latticeExact is false
+  // if some definition has a fractional coefficient or constant (a parity condition the
+  // search must check with integerConflict).
+  std::vector<Index> branchVariables;
+  std::vector<int> branchClass;  // GridProblem::integerClass of each
+  bool latticeExact = true;
   Index numReduced() const { return sub.numFree(); }
   // a x >= b  ->  (a T) y >= b - a x0
   solver::LinearRow toReduced(const solver::LinearRow& row) const;
@@ -56,5 +65,10 @@ solver::QpResult solveRelaxation(const GridProblem& problem,
 // (the translations obey relations such as (I + R) t = integer around cones, a parity
 // condition): then no integer point exists below this node.
 bool integerConflict(const ReducedGrid& reduced, const Fixes& fixes);
+
+// Rows (a x >= b) that the equalities with `fixes` determine completely and that fail
+// (diagnostics: why a rounding is infeasible); -1 if the fixes contradict the equalities.
+Index violatedDeterminedRows(const ReducedGrid& reduced, const Fixes& fixes,
+                             const std::vector<solver::LinearRow>& rows);
 
 }  // namespace rmiq::miqp

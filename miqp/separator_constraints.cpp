@@ -78,6 +78,14 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
       added = true;
     }
     if (opt.log) {
+      Index coneCone = 0, featureFeature = 0;
+      for (const separate::ConePath& p : paths) {
+        const int cones = minus.cone[p.coneA] + minus.cone[p.coneB];
+        coneCone += cones == 2, featureFeature += cones == 0;
+      }
+      opt.log("separators round " + std::to_string(round) + ": " + std::to_string(coneCone) +
+              " paths between cones, " + std::to_string(featureFeature) +
+              " between feature vertices, the rest mixed");
       char line[256];
       std::snprintf(line, sizeof line,
                     "separators round %d: %lld paths (%lld new), %lld faces unfolded, %lld cones "

@@ -18,7 +18,8 @@ struct Expr {
 
 }  // namespace
 
-AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& rows, double pivotTol) {
+AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& rows, double pivotTol,
+                                       const std::vector<int>* priority) {
   AffineSubstitution out;
   // definition[v]: v = expression in variables that are still free at the time of use.
   std::vector<Expr> definition(n);
@@ -38,8 +39,15 @@ AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& ro
     isIdentity[i] = 1;
     if (!alias.unite(row.terms[0].first, row.terms[1].first)) ++out.redundantRows;
   }
+  // The representative of a class of identical variables is its member of the highest
+  // priority (an integer variable, when priorities mark them), so that it stays free.
+  std::vector<Index> representative(n, kInvalid);
   for (Index v = 0; v < n; ++v) {
-    const Index root = alias.find(v);
+    Index& r = representative[alias.find(v)];
+    if (r == kInvalid || (priority && (*priority)[v] > (*priority)[r])) r = v;
+  }
+  for (Index v = 0; v < n; ++v) {
+    const Index root = representative[alias.find(v)];
     if (root == v) continue;
     definition[v].terms[root] = 1.0;  // v = its representative (which stays free or is defined later)
     eliminated[v] = 1;
@@ -83,12 +91,17 @@ AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& ro
     bool bestUnit = false;
     size_t bestUses = 0;
     double bestAbs = -1;
+    int bestPriority = 0;
     for (auto [v, a] : e.terms) {
       const bool unit = std::fabs(a) == 1.0;
       const size_t uses = usedIn[v].size();
-      const bool better = bestAbs < 0 || (unit && !bestUnit) ||
-                          (unit == bestUnit && (uses < bestUses || (uses == bestUses && std::fabs(a) > bestAbs)));
-      if (better) pivot = v, bestUnit = unit, bestUses = uses, bestAbs = std::fabs(a);
+      const int pr = priority ? (*priority)[v] : 0;
+      const bool better =
+          bestAbs < 0 || pr < bestPriority ||
+          (pr == bestPriority &&
+           ((unit && !bestUnit) ||
+            (unit == bestUnit && (uses < bestUses || (uses == bestUses && std::fabs(a) > bestAbs)))));
+      if (better) pivot = v, bestUnit = unit, bestUses = uses, bestAbs = std::fabs(a), bestPriority = pr;
     }
     const double a = e.terms[pivot];
     e.terms.erase(pivot);

@@ -16,7 +16,11 @@ struct AffineSubstitution {
   Index redundantRows = 0;        // rows that were linear combinations of others
 };
 
+// `pivotPriority` (optional, per variable): a row pivots on a variable of the lowest priority
+// it has (then by the rules above). Continuous variables before integer ones keep every
+// eliminated integer variable an integer combination of free integer variables.
 AffineSubstitution eliminateEqualities(Index numVariables, const std::vector<LinearRow>& rows,
-                                       double pivotTolerance = 1e-12);
+                                       double pivotTolerance = 1e-12,
+                                       const std::vector<int>* pivotPriority = nullptr);
 
 }  // namespace rmiq::solver
