@@ -62,6 +62,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
+  j["energy"] = s.energy;
   j["refine_levels"] = s.refineLevels;
   j["folded_before_untangling"] = s.foldedBeforeUntangling;
   j["extract"] = {{"quads", r.extractStats.quads},
@@ -78,6 +79,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
 Runner addRemeshCommand(CLI::App& app) {
   struct Args {
     std::string input, output, report, sizing, field, featureFile, writeMap, ablation;
+    std::string energy = "auto";
     bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
          features = false, keepInvalid = false, keepFeatures = false, refine = false;
     double edge = 0, edgeRel = 0.025, quads = 0, alpha = 0.5, timeLimit = 30;
@@ -118,6 +120,11 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--gap", args->options.miqp.relativeGap, "Stop the search at this relative gap")
       ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")
+      ->capture_default_str();
+  sub->add_option("--energy", args->energy,
+                  "Energy of the integer search: e4 (against the relaxed map), e3 (overlay "
+                  "against each input triangle's target size), auto (e3 with --sizing)")
+      ->check(CLI::IsMember({"auto", "e3", "e4"}))
       ->capture_default_str();
   sub->add_option("--critical-angle", args->options.decimate.criticalAngleDeg,
                   "Split an edge of every triangle of M_- with three singular vertices whose "
@@ -162,6 +169,9 @@ Runner addRemeshCommand(CLI::App& app) {
     if (args->ablation == "no-decimation")
       o.decimate.collapses = false, o.decimate.delaunayFlips = false;
     if (args->ablation == "no-separators") o.separators = false;
+    o.energy = args->energy == "e3"   ? remesh::RemeshOptions::Energy::E3
+               : args->energy == "e4" ? remesh::RemeshOptions::Energy::E4
+                                      : remesh::RemeshOptions::Energy::Auto;
     if (args->ablation == "no-integer-critical-splits") o.decimate.splitIntegerCritical = false;
     if (args->verbose)
       o.miqp.log = [](const std::string& line) {

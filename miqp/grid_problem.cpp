@@ -92,7 +92,8 @@ LinearVec2 GridProblem::pathExpression(Index corner, const std::vector<Index>& c
   return e;
 }
 
-void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation) {
+void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation,
+                       const std::vector<decimate::E3FaceTerm>* e3) {
   const Index F = static_cast<Index>(g.cornerWedge.size()) / 3, n = g.numVariables();
   // ---- E4 (paper Sec. 3.2) ----
   std::vector<Eigen::Triplet<double>> trip;
@@ -114,6 +115,15 @@ void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOpt
     Index cu[3], cv[3];
     for (int i = 0; i < 3; ++i)
       cu[i] = g.u(g.cornerWedge[3 * f + i]), cv[i] = g.v(g.cornerWedge[3 * f + i]);
+    if (e3) {  // E3 of the face, in its consistent chart at the problem's scale
+      const decimate::E3FaceTerm t = decimate::inChart((*e3)[f], g.chartChange[f], g.scale);
+      const Index var[6] = {cu[0], cv[0], cu[1], cv[1], cu[2], cv[2]};
+      for (int i = 0; i < 6; ++i) {
+        g.qp.c[var[i]] += t.gradient[i];
+        for (int j = 0; j < 6; ++j) trip.emplace_back(var[i], var[j], t.hessian(i, j));
+      }
+      g.energyConstant += t.constant;
+    }
     // four terms w (a.x - b)^2: du/dx - 1, dv/dy - 1 (weight alpha), du/dy, dv/dx (1 - alpha)
     const struct {
       const Index* var;
@@ -122,6 +132,7 @@ void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOpt
     } terms[4] = {
         {cu, 0, 1.0, alpha}, {cv, 1, 1.0, alpha}, {cu, 1, 0.0, 1 - alpha}, {cv, 0, 0.0, 1 - alpha}};
     for (const auto& t : terms) {
+      if (e3) break;
       const double w = area * t.weight;
       for (int i = 0; i < 3; ++i) {
         const double ai = grad[i][t.axis];
@@ -442,7 +453,7 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
       }
   }
 
-  assembleFaceTerms(g, opt.alpha, opt.orientation);
+  assembleFaceTerms(g, opt.alpha, opt.orientation, opt.e3);
   return g;
 }
 

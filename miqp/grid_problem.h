@@ -30,6 +30,10 @@ struct GridProblemOptions {
       1e-6;  // a feature edge is on an iso-line if its minor uv extent is below this x the major
   double identityTolerance =
       1e-9;  // a transition closer than this (relative) to the identity is an inner edge
+  // Optional: E3 (paper Sec. 3.2, the overlay energy against the input's sizing; per M_- face,
+  // decimate::e3FaceTerms) in place of E4, for non-uniform sizing. Not owned; must outlive the
+  // problem's construction.
+  const std::vector<decimate::E3FaceTerm>* e3 = nullptr;
 };
 
 // One 2D quantity as linear expressions of the variables: (u-row, v-row), rhs = constant part.
@@ -84,6 +88,7 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus,
 // E4 and the orientation constraints of every face from g.domainUV and g.cornerWedge (sets
 // qp.Q, qp.c, energyConstant, orientationRows, orientationFaceStart); used by buildGridProblem
 // and by the refinement stage on its own triangulation.
-void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation);
+void assembleFaceTerms(GridProblem& g, double alpha, const param::OrientationOptions& orientation,
+                       const std::vector<decimate::E3FaceTerm>* e3 = nullptr);
 
 }  // namespace rmiq::miqp

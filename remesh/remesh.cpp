@@ -119,11 +119,27 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
                                          std::to_string(minus.stats.flippedOrDegenerate) +
                                          " flipped triangles");
 
+  std::vector<decimate::E3FaceTerm> e3;
+  const bool useE3 = opt.energy == RemeshOptions::Energy::E3 ||
+                     (opt.energy == RemeshOptions::Energy::Auto && !opt.sizing.vertexSizing.empty());
+  if (useE3) {
+    e3 = timer.run("overlay", [&] {
+      const decimate::OverlayPieces pieces = decimate::buildOverlayPieces(minus);
+      const decimate::E3Sizing sizing =
+          decimate::buildE3Sizing(minus, relaxed.problem.energy, relaxed.problem.faceEdgeLength);
+      return decimate::e3FaceTerms(minus, pieces, sizing, opt.alpha);
+    });
+  }
+  st.energy = useE3 ? "E3" : "E4";
+
   // ---- stage 5: separators ----
   miqp::SeparatorStage sep;
   if (opt.separators) {
     sep = timer.run("separators", [&] {
-      const miqp::GridProblem g = miqp::buildGridProblem(minus, opt.miqp.problem);
+      miqp::GridProblemOptions po = opt.miqp.problem;
+      po.alpha = opt.alpha;
+      if (useE3) po.e3 = &e3;
+      const miqp::GridProblem g = miqp::buildGridProblem(minus, po);
       miqp::SeparatorStageOptions so;
       so.search = opt.separatorSearch;
       so.maxRounds = opt.maxSeparatorRounds;
@@ -141,6 +157,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   // with sqrt 2 times the density until the quad mesh verifies.
   miqp::MiqpOptions mo = opt.miqp;
   mo.problem.alpha = opt.alpha;
+  if (useE3) mo.problem.e3 = &e3;
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts; ++attempt) {
     out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, sep.rows, mo); });
     if (!out.integer.valid) {

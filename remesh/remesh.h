@@ -42,6 +42,10 @@ struct RemeshOptions {
   param::RelaxedOptions relaxed;       // sizing and alpha are taken from above
   decimate::DecimateOptions decimate;  // ablations: collapses = false, splitIntegerCritical = false
   bool separators = true;              // stage 5 (ablation: false)
+  // Energy of stage 6: E3 (overlay of M_- and the input, against each triangle's own target
+  // size, paper Sec. 3.2) or E4 (against the relaxed map, exact for uniform sizing).
+  // Auto: E3 when per-vertex sizing is given.
+  enum class Energy { Auto, E3, E4 } energy = Energy::Auto;
   separate::SeparatorOptions separatorSearch;
   int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
   miqp::MiqpOptions miqp;
@@ -76,6 +80,7 @@ struct RemeshStats {
   Index foldedBeforeUntangling =
       0;                 // folded quads of the last attempt before untangle.h moved them
   int refineLevels = 0;  // 1:4 subdivisions of M_int by stage 7 (0: not refined)
+  std::string energy = "E4";  // of stage 6
   bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
   int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
   double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)

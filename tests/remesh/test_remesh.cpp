@@ -210,3 +210,29 @@ TEST(Remesh, RandomSphereOfThePaper) {
 }
 
 }  // namespace
+
+// Non-uniform sizing (per-vertex edge lengths, 3x finer on the upper half of the sphere):
+// with per-vertex sizing the integer search minimizes E3 (the overlay energy against each
+// input triangle's own target, paper Sec. 3.2) instead of E4; the result is valid and its
+// quads follow the sizing.
+TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
+  const TriMesh mesh = examples::sphere();
+  const double diag = boundingBoxDiagonal(mesh.positions);
+  remesh::RemeshOptions o = fastOptions(0.1);
+  for (const Vec3& p : mesh.positions) o.sizing.vertexSizing.push_back((p.z() > 0 ? 0.04 : 0.12) * diag);
+  const Timed x = run(mesh, o);
+  const auto& r = x.r;
+  expectValidRemesh(mesh, r, "sphere with non-uniform sizing");
+  EXPECT_EQ(r.stats.energy, "E3");
+  Index upper = 0, lower = 0;
+  for (Index f = 0; f < r.quads.numFaces(); ++f) {
+    double z = 0;
+    for (Index i = 0; i < 4; ++i) z += r.quads.positions[r.quads.face(f)[i]].z();
+    (z > 0 ? upper : lower) += 1;
+  }
+  // Edge lengths 3x apart would be 9x the quads per area, but a flat metric with the
+  // sphere's 8 cones can only change its density slowly: ask for clearly more, 1.5x.
+  EXPECT_GT(2 * upper, 3 * lower) << upper << " quads on the fine half, " << lower << " on the coarse";
+  std::printf("[remesh] sphere, sizing 0.04 / 0.12: %d quads above, %d below (E3); %.2f s\n",
+              static_cast<int>(upper), static_cast<int>(lower), x.seconds);
+}
