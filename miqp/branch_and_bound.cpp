@@ -69,7 +69,8 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
 // relations only imply integers, at the price of moving the cones further.
 Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
-                          const std::function<void(const std::string&)>& log, double step) {
+                          const std::function<void(const std::string&)>& log, double step,
+                          Clock::time_point deadline) {
   const GridProblem& g = red.problem;
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
@@ -92,15 +93,19 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
         if (isBranchY[j] && !fixedY[j]) rows[i].rhs += 0.5 * step * std::fabs(b);
     return rows;
   };
+  const solver::Vector xRoot = x;
+  bool marginsFeasible = true;  // else only progressive rounding without margins is tried
   if (!sep.empty()) {
     const solver::QpResult r0 = solveRelaxation(red, withMargin(), fixes, qp, active);
     if (log)
       log(std::string("round: separators with rounding margin, relaxation ") +
           solver::toString(r0.status));
-    if (!feasible(r0)) return {};
-    x = r0.x;
+    marginsFeasible = feasible(r0);
+    if (marginsFeasible) x = r0.x;
   }
   for (int cls = 0; cls < 3; ++cls) {
+    const Fixes beforeClass = fixes;
+    const solver::Vector xBeforeClass = x;
     std::vector<std::pair<double, Index>> order;
     for (size_t i = 0; i < red.branchVariables.size(); ++i) {
       if (red.branchClass[i] != cls) continue;
@@ -141,8 +146,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       }
     }
     for (auto [k, v] : fixes) isFixed[k] = 1;
-    const solver::QpResult r = solveRelaxation(red, withMargin(), fixes, qp, active);
-    if (log) {
+    const solver::QpResult r = marginsFeasible ? solveRelaxation(red, withMargin(), fixes, qp, active)
+                                               : solver::QpResult{};
+    if (log && marginsFeasible) {
       std::string why;
       if (!feasible(r)) {
         why = ": " + std::to_string(violatedDeterminedRows(red, fixes, g.orientationRows)) +
@@ -153,8 +159,68 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
           "), relaxation " + solver::toString(r.status) + why);
     }
-    if (!feasible(r)) return {};
-    x = r.x;
+    if (feasible(r)) {
+      x = r.x;
+      continue;
+    }
+    // All at once failed: fix the class progressively, a chunk of the variables closest to the
+    // lattice at a time with a re-solve after each, so the rest can make room. A chunk that
+    // makes the relaxation infeasible is retried at a quarter of its size; a single variable
+    // that cannot take its nearest value takes the other side, or the attempt fails. First
+    // with the plain separators (every re-solve keeps them), then with rounding margins.
+    auto progressive = [&](bool margins) {
+      fixes = beforeClass;
+      x = cls == 0 && !margins ? xRoot : xBeforeClass;
+      for (const auto& [d, k] : order) isFixed[k] = 0;
+      std::vector<Index> open;
+      for (const auto& [d, k] : order) open.push_back(k);
+      double fraction = 0.25;
+      int solves = 0;
+      constexpr int kMaxSolves = 200;
+      while (!open.empty()) {
+        if (++solves > kMaxSolves || Clock::now() > deadline) return false;
+        std::sort(open.begin(), open.end(), [&](Index a, Index b) {
+          return std::fabs(x[a] - roundTo(x[a])) < std::fabs(x[b] - roundTo(x[b]));
+        });
+        const size_t chunk = std::max<size_t>(1, static_cast<size_t>(std::ceil(fraction * open.size())));
+        Fixes trial = fixes;
+        for (size_t i = 0; i < chunk; ++i) trial.emplace_back(open[i], roundTo(x[open[i]]));
+        auto attempt = [&](const Fixes& t) {
+          if (integerConflict(red, t)) return false;
+          for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 1;
+          const solver::QpResult rr = solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
+          if (feasible(rr)) {
+            x = rr.x;
+            return true;
+          }
+          for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 0;
+          return false;
+        };
+        bool ok = attempt(trial);
+        if (!ok && chunk == 1) {
+          const double v = x[open[0]], nearV = trial.back().second;
+          trial.back().second = nearV > v ? nearV - step : nearV + step;
+          ++solves;
+          if (!attempt(trial)) return false;
+          ok = true;
+        }
+        if (!ok) {
+          fraction /= 4;
+          continue;
+        }
+        fixes = std::move(trial);
+        open.erase(open.begin(), open.begin() + static_cast<std::ptrdiff_t>(chunk));
+        fraction = std::min(0.25, 2 * fraction);
+      }
+      if (log)
+        log("round: class " + std::to_string(cls) + " fixed progressively (" +
+            (margins ? "with" : "without") + " margins, " + std::to_string(solves) + " relaxations)");
+      return true;
+    };
+    if (Clock::now() > deadline || (!progressive(false) && !(marginsFeasible && progressive(true)))) {
+      if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
+      return {};
+    }
   }
   return finalize(red, sep, fixes, x, qp, active);
 }
@@ -201,7 +267,9 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   out.rootBound = g.energy(root.x);
   Candidate& best = out.best;
   for (double step : {1.0, 2.0, 4.0}) {
-    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step);
+    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step,
+                           t0 + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(0.5 * timeBudget)));
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
