@@ -252,12 +252,18 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
 
 RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   std::string first;
+  RemeshResult withFeatures;
   try {
-    RemeshResult r = remeshOnce(mesh, opt);
-    if (r.valid || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
+    withFeatures = remeshOnce(mesh, opt);
+    RemeshResult& r = withFeatures;
+    // Valid, but only on a grid far finer than asked (the feature corners left no rounding
+    // at the requested size): the run without sharp edges is tried too, and the coarser of
+    // the two valid results is returned.
+    const bool farTooFine = r.valid && r.stats.scale > opt.maxScaleWithFeatures;
+    if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
         r.stats.featureEdges == 0)
       return r;
-    first = r.message;
+    first = r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
   } catch (const Error& e) {
     if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
         e.code() != ErrorCode::SolverFailure)
@@ -269,7 +275,15 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // sharp edges (boundaries and user features stay) the same size often verifies.
   RemeshOptions o = opt;
   o.features.detectSharpEdges = false;
-  RemeshResult r = remeshOnce(mesh, o);
+  RemeshResult r;
+  try {
+    r = remeshOnce(mesh, o);
+  } catch (const Error&) {
+    if (withFeatures.valid) return withFeatures;
+    throw;
+  }
+  if (withFeatures.valid && (!r.valid || r.quads.numFaces() >= withFeatures.quads.numFaces()))
+    return withFeatures;
   r.stats.sharpFeaturesDropped = true;
   r.message = r.valid ? "" : r.message + " (also with sharp features: " + first + ")";
   return r;

@@ -59,6 +59,9 @@ struct RemeshOptions {
   // When the result does not verify with detected sharp edges, run once more without them
   // (stats.sharpFeaturesDropped tells).
   bool dropFeaturesOnFailure = true;
+  // ... and also when the result with them needed a grid more than this many times finer
+  // than requested (then the coarser valid result of the two is returned).
+  double maxScaleWithFeatures = 4.0;
   extract::ExtractOptions extract;
   verify::QuadCheckOptions check;  // stage 9 (distances sampled with check.samples)
   std::uint64_t seed = 1;          // only where randomness enters (sampling in the check)
