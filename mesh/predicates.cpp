@@ -26,6 +26,8 @@ int orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
   const double bound = 3.3306690738754716e-16 * (std::fabs(l) + std::fabs(r));
   if (det > bound) return 1;
   if (-det > bound) return -1;
+  // A non-finite coordinate (a diverged solve) has no orientation; GMP would trap on it.
+  if (!(a.allFinite() && b.allFinite() && c.allFinite())) return 0;
   return orient2dExact(a, b, c);
 }
 

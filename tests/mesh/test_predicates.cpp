@@ -2,6 +2,8 @@
 // Exact orientation: correct on inputs where plain double evaluation is wrong.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "mesh/predicates.h"
 
 using namespace rmiq;
@@ -40,4 +42,15 @@ TEST(Predicates, Orient2dNearDegenerate) {
 TEST(Predicates, Collinear3d) {
   EXPECT_TRUE(collinear3d(Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(3, 3, 3)));
   EXPECT_FALSE(collinear3d(Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(3, 3, std::nextafter(3.0, 4.0))));
+}
+
+// A diverged solve hands NaN or infinite corner coordinates to the flip count: no orientation
+// (0) instead of a floating-point trap in GMP (Input_wheel --layout crashed with SIGFPE).
+TEST(Predicates, Orient2dOfNonFiniteIsZero) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(orient2d(Vec2(nan, 0), Vec2(1, 0), Vec2(0, 1)), 0);
+  EXPECT_EQ(orient2d(Vec2(0, 0), Vec2(inf, 0), Vec2(0, 1)), 0);
+  EXPECT_EQ(orient2d(Vec2(0, 0), Vec2(1, 0), Vec2(-inf, inf)), 0);
+  EXPECT_EQ(orient2d(Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)), 1);
 }
