@@ -209,8 +209,9 @@ Runner addRemeshCommand(CLI::App& app) {
                   r.stats.cones, r.stats.decimatedVertices, r.stats.separators,
                   r.integer.stats.nodes, r.integer.gap, r.integer.stats.stop.c_str());
       if (r.stats.sharpFeaturesDropped)
-        std::printf("  sharp features dropped: with them the result did not verify or needed a grid "
-                    "over 4x finer than asked\n");
+        std::printf(
+            "  sharp features dropped: with them the result did not verify or needed a grid "
+            "over 4x finer than asked\n");
       if (r.stats.scale > 1)
         std::printf(
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "

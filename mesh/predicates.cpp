@@ -8,7 +8,9 @@
 namespace rmiq {
 namespace {
 
-int sign(const mpq_class& x) { return sgn(x); }
+int sign(const mpq_class& x) {
+  return sgn(x);
+}
 
 int orient2dExact(const Vec2& a, const Vec2& b, const Vec2& c) {
   const mpq_class ax(a.x()), ay(a.y()), bx(b.x()), by(b.y()), cx(c.x()), cy(c.y());

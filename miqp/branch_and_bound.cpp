@@ -146,8 +146,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       }
     }
     for (auto [k, v] : fixes) isFixed[k] = 1;
-    const solver::QpResult r = marginsFeasible ? solveRelaxation(red, withMargin(), fixes, qp, active)
-                                               : solver::QpResult{};
+    const solver::QpResult r = marginsFeasible
+                                   ? solveRelaxation(red, withMargin(), fixes, qp, active)
+                                   : solver::QpResult{};
     if (log && marginsFeasible) {
       std::string why;
       if (!feasible(r)) {
@@ -182,13 +183,15 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
         std::sort(open.begin(), open.end(), [&](Index a, Index b) {
           return std::fabs(x[a] - roundTo(x[a])) < std::fabs(x[b] - roundTo(x[b]));
         });
-        const size_t chunk = std::max<size_t>(1, static_cast<size_t>(std::ceil(fraction * open.size())));
+        const size_t chunk =
+            std::max<size_t>(1, static_cast<size_t>(std::ceil(fraction * open.size())));
         Fixes trial = fixes;
         for (size_t i = 0; i < chunk; ++i) trial.emplace_back(open[i], roundTo(x[open[i]]));
         auto attempt = [&](const Fixes& t) {
           if (integerConflict(red, t)) return false;
           for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 1;
-          const solver::QpResult rr = solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
+          const solver::QpResult rr =
+              solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
           if (feasible(rr)) {
             x = rr.x;
             return true;
@@ -214,10 +217,13 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       }
       if (log)
         log("round: class " + std::to_string(cls) + " fixed progressively (" +
-            (margins ? "with" : "without") + " margins, " + std::to_string(solves) + " relaxations)");
+            (margins ? "with" : "without") + " margins, " + std::to_string(solves) +
+            " relaxations)");
       return true;
     };
-    if (Clock::now() > deadline || (!progressive(false) && !(marginsFeasible && progressive(true)))) {
+    // Only on the unit lattice: the coarser lattices are the cheap fallbacks after it.
+    if (step != 1.0 || Clock::now() > deadline ||
+        (!progressive(false) && !(marginsFeasible && progressive(true)))) {
       if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
       return {};
     }

@@ -17,7 +17,8 @@ solver::QpResult infeasible(const std::string& why) {
 }
 
 // The fixes as rows in y; false if a fix contradicts a variable the equalities determine.
-bool reducedFixes(const ReducedGrid& red, const Fixes& fixes, std::vector<solver::LinearRow>& rows) {
+bool reducedFixes(const ReducedGrid& red, const Fixes& fixes,
+                  std::vector<solver::LinearRow>& rows) {
   for (auto [k, v] : fixes) {
     solver::LinearRow row;
     for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it)
@@ -39,7 +40,8 @@ ReducedGrid::ReducedGrid(const GridProblem& g, const solver::QpOptions& qp) : pr
   std::vector<int> priority(g.numVariables(), 0);
   for (size_t i = 0; i < g.integerVariables.size(); ++i)
     priority[g.integerVariables[i]] = kPriority[g.integerClass[i]];
-  sub = solver::eliminateEqualities(g.numVariables(), g.qp.equalities, qp.pivotTolerance, &priority);
+  sub =
+      solver::eliminateEqualities(g.numVariables(), g.qp.equalities, qp.pivotTolerance, &priority);
   if (!sub.consistent) return;
   Trows = sub.T;
   std::vector<char> freeInteger(sub.numFree(), 0);
@@ -50,7 +52,9 @@ ReducedGrid::ReducedGrid(const GridProblem& g, const solver::QpOptions& qp) : pr
     branchVariables.push_back(k);
     branchClass.push_back(g.integerClass[i]);
   }
-  auto integral = [](double v) { return std::fabs(v - std::round(v)) <= 1e-9 * std::max(1.0, std::fabs(v)); };
+  auto integral = [](double v) {
+    return std::fabs(v - std::round(v)) <= 1e-9 * std::max(1.0, std::fabs(v));
+  };
   for (Index k : g.integerVariables) {
     if (sub.freeOf[k] != kInvalid) continue;
     bool exact = integral(sub.x0[k]);
@@ -72,7 +76,8 @@ solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
   double rhs = row.rhs;
   for (auto [k, a] : row.terms) {
     rhs -= a * sub.x0[k];
-    for (decltype(Trows)::InnerIterator it(Trows, k); it; ++it) terms[static_cast<Index>(it.col())] += a * it.value();
+    for (decltype(Trows)::InnerIterator it(Trows, k); it; ++it)
+      terms[static_cast<Index>(it.col())] += a * it.value();
   }
   solver::LinearRow out;
   out.rhs = rhs;
@@ -81,14 +86,17 @@ solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
   return out;
 }
 
-solver::QpResult solveRelaxation(const ReducedGrid& red, const std::vector<solver::LinearRow>& separators,
-                                 const Fixes& fixes, const solver::QpOptions& qp, ActiveFaces* active) {
+solver::QpResult solveRelaxation(const ReducedGrid& red,
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp,
+                                 ActiveFaces* active) {
   const GridProblem& g = red.problem;
   if (!red.sub.consistent) return infeasible("the equalities contradict each other");
   solver::QuadraticProblem p;
   p.Q = red.Q;
   p.c = red.c;
-  if (!reducedFixes(red, fixes, p.equalities)) return infeasible("a fix contradicts the equalities");
+  if (!reducedFixes(red, fixes, p.equalities))
+    return infeasible("a fix contradicts the equalities");
   std::vector<solver::LinearRow> reducedSeparators;
   reducedSeparators.reserve(separators.size());
   for (const solver::LinearRow& row : separators) reducedSeparators.push_back(red.toReduced(row));
@@ -141,8 +149,10 @@ solver::QpResult solveRelaxation(const ReducedGrid& red, const std::vector<solve
   }
 }
 
-solver::QpResult solveRelaxation(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
-                                 const Fixes& fixes, const solver::QpOptions& qp, ActiveFaces* active) {
+solver::QpResult solveRelaxation(const GridProblem& g,
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp,
+                                 ActiveFaces* active) {
   return solveRelaxation(ReducedGrid(g, qp), separators, fixes, qp, active);
 }
 
@@ -150,7 +160,8 @@ bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
   if (!red.sub.consistent) return true;
   if (red.latticeExact) {  // integral fixes of branch variables imply integers everywhere
     bool onBranchVariables = true;
-    for (auto [k, v] : fixes) onBranchVariables &= red.sub.freeOf[k] != kInvalid && v == std::round(v);
+    for (auto [k, v] : fixes)
+      onBranchVariables &= red.sub.freeOf[k] != kInvalid && v == std::round(v);
     if (onBranchVariables) return false;
   }
   std::vector<solver::LinearRow> rows;
@@ -165,7 +176,8 @@ bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
     double value = red.sub.x0[k];
     for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it) {
       value += it.value() * sub.x0[it.col()];
-      for (decltype(T2)::InnerIterator jt(T2, it.col()); jt; ++jt) free[jt.col()] += it.value() * jt.value();
+      for (decltype(T2)::InnerIterator jt(T2, it.col()); jt; ++jt)
+        free[jt.col()] += it.value() * jt.value();
     }
     bool determined = true;
     for (auto [l, a] : free) determined &= std::fabs(a) <= 1e-12;

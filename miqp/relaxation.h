@@ -54,12 +54,14 @@ using Fixes = std::vector<std::pair<Index, double>>;
 // The QP relaxation with some variables fixed (x_k = value) at the problem's scale: all
 // orientation constraints (active == nullptr) or lazily those of `active`.
 solver::QpResult solveRelaxation(const ReducedGrid& reduced,
-                                 const std::vector<solver::LinearRow>& separators, const Fixes& fixes,
-                                 const solver::QpOptions& qp, ActiveFaces* active = nullptr);
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp,
+                                 ActiveFaces* active = nullptr);
 // The same for a single solve (the equalities are eliminated for this call).
 solver::QpResult solveRelaxation(const GridProblem& problem,
-                                 const std::vector<solver::LinearRow>& separators, const Fixes& fixes,
-                                 const solver::QpOptions& qp, ActiveFaces* active = nullptr);
+                                 const std::vector<solver::LinearRow>& separators,
+                                 const Fixes& fixes, const solver::QpOptions& qp,
+                                 ActiveFaces* active = nullptr);
 
 // True if the equalities with `fixes` determine some integer variable at a non-integer value
 // (the translations obey relations such as (I + R) t = integer around cones, a parity

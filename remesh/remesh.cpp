@@ -120,8 +120,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
                                          " flipped triangles");
 
   std::vector<decimate::E3FaceTerm> e3;
-  const bool useE3 = opt.energy == RemeshOptions::Energy::E3 ||
-                     (opt.energy == RemeshOptions::Energy::Auto && !opt.sizing.vertexSizing.empty());
+  const bool useE3 =
+      opt.energy == RemeshOptions::Energy::E3 ||
+      (opt.energy == RemeshOptions::Energy::Auto && !opt.sizing.vertexSizing.empty());
   if (useE3) {
     e3 = timer.run("overlay", [&] {
       const decimate::OverlayPieces pieces = decimate::buildOverlayPieces(minus);
@@ -217,8 +218,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
           timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });
       st.foldedBeforeUntangling = u.foldedBefore;
       if (opt.miqp.log && u.foldedBefore)
-        opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) + " folded or flipped quads -> " +
-                     std::to_string(u.foldedAfter) + " (" + std::to_string(u.moves) + " moves)");
+        opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) +
+                     " folded or flipped quads -> " + std::to_string(u.foldedAfter) + " (" +
+                     std::to_string(u.moves) + " moves)");
     }
 
     // ---- stage 9: verification ----
@@ -263,7 +265,8 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
         r.stats.featureEdges == 0)
       return r;
-    first = r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
+    first =
+        r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
   } catch (const Error& e) {
     if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
         e.code() != ErrorCode::SolverFailure)

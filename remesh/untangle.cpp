@@ -11,11 +11,13 @@ namespace rmiq::remesh {
 namespace {
 
 struct Surface {
-  explicit Surface(const TriMesh& m) : bvh(triangles(m)), diagonal(boundingBoxDiagonal(m.positions)) {}
+  explicit Surface(const TriMesh& m)
+      : bvh(triangles(m)), diagonal(boundingBoxDiagonal(m.positions)) {}
   static std::vector<verify::Triangle3> triangles(const TriMesh& m) {
     std::vector<verify::Triangle3> t;
     t.reserve(m.faces.size());
-    for (const auto& f : m.faces) t.push_back({m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]});
+    for (const auto& f : m.faces)
+      t.push_back({m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]});
     return t;
   }
   verify::TriangleBvh bvh;
@@ -28,20 +30,23 @@ struct Surface {
 double quadQuality(const PolyMesh& q, Index f, const Surface& s) {
   if (q.degree(f) != 4) return 1;
   const double sj = verify::quadScaledJacobian(q, f);
-  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal)) return -2 + 0.5 * std::max(-1.0, std::min(1.0, sj));
+  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal))
+    return -2 + 0.5 * std::max(-1.0, std::min(1.0, sj));
   return sj;
 }
 
 }  // namespace
 
-UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const UntangleOptions& opt) {
+UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
+                                   const UntangleOptions& opt) {
   UntangleResult res;
   const Surface s(surface);
   const Index V = q.numVertices(), F = q.numFaces();
   std::vector<double> quality(F);
   for (Index f = 0; f < F; ++f) quality[f] = quadQuality(q, f, s);
   auto count = [&](double below) {
-    return static_cast<Index>(std::count_if(quality.begin(), quality.end(), [&](double x) { return !(x > below); }));
+    return static_cast<Index>(
+        std::count_if(quality.begin(), quality.end(), [&](double x) { return !(x > below); }));
   };
   res.badBefore = count(opt.targetQuality), res.foldedBefore = count(0);
   res.badAfter = res.badBefore, res.foldedAfter = res.foldedBefore;
@@ -103,8 +108,8 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const Un
         for (Index i = 0; i < q.degree(f); ++i) centroid += q.positions[q.face(f)[i]];
       centroid /= static_cast<double>(4 * faceOf[v].size());
       const Vec3 p = q.positions[v];
-      std::vector<Vec3> candidates = {avg, 0.5 * (p + avg), 0.75 * p + 0.25 * avg, centroid,
-                                      0.5 * (p + centroid), p + 1.5 * (avg - p)};
+      std::vector<Vec3> candidates = {avg,      0.5 * (p + avg),      0.75 * p + 0.25 * avg,
+                                      centroid, 0.5 * (p + centroid), p + 1.5 * (avg - p)};
       for (Index w : nbr[v]) candidates.push_back(0.5 * (p + q.positions[w]));
       double best = current;
       Vec3 bestPos = p;
@@ -113,7 +118,8 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface, const Un
         q.positions[v] = s.project(c);
         std::vector<double> qs;
         double worst = std::numeric_limits<double>::infinity();
-        for (Index f : faceOf[v]) qs.push_back(quadQuality(q, f, s)), worst = std::min(worst, qs.back());
+        for (Index f : faceOf[v])
+          qs.push_back(quadQuality(q, f, s)), worst = std::min(worst, qs.back());
         if (worst > best + 1e-9) best = worst, bestPos = q.positions[v], bestQ = std::move(qs);
       }
       q.positions[v] = bestPos;

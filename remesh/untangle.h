@@ -14,8 +14,8 @@
 namespace rmiq::remesh {
 
 struct UntangleOptions {
-  int sweeps = 60;           // passes over the movable vertices
-  int ringGrowth = 3;        // at most this many extra rings around the bad quads become movable
+  int sweeps = 60;              // passes over the movable vertices
+  int ringGrowth = 3;           // at most this many extra rings around the bad quads become movable
   double targetQuality = 0.05;  // quads below this scaled Jacobian are "bad" (0 is folded)
 };
 

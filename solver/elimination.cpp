@@ -49,7 +49,8 @@ AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& ro
   for (Index v = 0; v < n; ++v) {
     const Index root = representative[alias.find(v)];
     if (root == v) continue;
-    definition[v].terms[root] = 1.0;  // v = its representative (which stays free or is defined later)
+    definition[v].terms[root] =
+        1.0;  // v = its representative (which stays free or is defined later)
     eliminated[v] = 1;
     usedIn[root].push_back(v);
   }
@@ -81,8 +82,10 @@ AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& ro
       it = std::fabs(it->second) <= pivotTol * maxAbs ? e.terms.erase(it) : std::next(it);
     if (e.terms.empty()) {
       const double scale = std::max(1.0, std::fabs(row.rhs));
-      if (std::fabs(e.constant) > 1e-9 * scale) out.consistent = false;
-      else ++out.redundantRows;
+      if (std::fabs(e.constant) > 1e-9 * scale)
+        out.consistent = false;
+      else
+        ++out.redundantRows;
       continue;
     }
     // Pivot: a unit coefficient if any (exact division), among those the variable fewest
@@ -96,12 +99,13 @@ AffineSubstitution eliminateEqualities(Index n, const std::vector<LinearRow>& ro
       const bool unit = std::fabs(a) == 1.0;
       const size_t uses = usedIn[v].size();
       const int pr = priority ? (*priority)[v] : 0;
-      const bool better =
-          bestAbs < 0 || pr < bestPriority ||
-          (pr == bestPriority &&
-           ((unit && !bestUnit) ||
-            (unit == bestUnit && (uses < bestUses || (uses == bestUses && std::fabs(a) > bestAbs)))));
-      if (better) pivot = v, bestUnit = unit, bestUses = uses, bestAbs = std::fabs(a), bestPriority = pr;
+      const bool better = bestAbs < 0 || pr < bestPriority ||
+                          (pr == bestPriority &&
+                           ((unit && !bestUnit) ||
+                            (unit == bestUnit &&
+                             (uses < bestUses || (uses == bestUses && std::fabs(a) > bestAbs)))));
+      if (better)
+        pivot = v, bestUnit = unit, bestUses = uses, bestAbs = std::fabs(a), bestPriority = pr;
     }
     const double a = e.terms[pivot];
     e.terms.erase(pivot);

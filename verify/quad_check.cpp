@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-#include "mesh/random.h"
 #include "verify/quad_check.h"
+#include "mesh/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +31,8 @@ std::vector<Triangle3> fanTriangles(const PolyMesh& m) {
       t.push_back({m.positions[v[0]], m.positions[v[1]], m.positions[v[2]]});
     } else if (d > 3) {
       const Vec3 c = faceCentroid(m, f);
-      for (Index i = 0; i < d; ++i) t.push_back({c, m.positions[v[i]], m.positions[v[(i + 1) % d]]});
+      for (Index i = 0; i < d; ++i)
+        t.push_back({c, m.positions[v[i]], m.positions[v[(i + 1) % d]]});
     }
   }
   return t;
@@ -49,10 +50,9 @@ bool strictlyInside(const Vec3& p, const Triangle3& t, const Vec3& n) {
   return la > margin && lb > margin && lc > margin;
 }
 
-
 // Stratified area samples on a triangle soup, plus every vertex given.
-std::vector<Vec3> samplePoints(const std::vector<Triangle3>& tris, const std::vector<Vec3>& vertices,
-                               Index n, std::uint64_t seed) {
+std::vector<Vec3> samplePoints(const std::vector<Triangle3>& tris,
+                               const std::vector<Vec3>& vertices, Index n, std::uint64_t seed) {
   std::vector<double> cum(tris.size());
   double total = 0;
   for (size_t i = 0; i < tris.size(); ++i) {
@@ -65,7 +65,8 @@ std::vector<Vec3> samplePoints(const std::vector<Triangle3>& tris, const std::ve
   pts.reserve(pts.size() + n);
   for (Index i = 0; i < n; ++i) {
     const double u = (i + rng.uniform()) / n * total;
-    const size_t k = std::min<size_t>(std::lower_bound(cum.begin(), cum.end(), u) - cum.begin(), tris.size() - 1);
+    const size_t k = std::min<size_t>(std::lower_bound(cum.begin(), cum.end(), u) - cum.begin(),
+                                      tris.size() - 1);
     const double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
     const Triangle3& t = tris[k];
     pts.push_back((1 - r1) * t.a + r1 * (1 - r2) * t.b + r1 * r2 * t.c);
@@ -115,7 +116,8 @@ double quadScaledJacobian(const PolyMesh& q, Index f) {
   double sj = 1.0;
   for (int i = 0; i < 4; ++i) {
     const double l = e1[i].norm() * e2[i].norm();
-    sj = std::min(sj, (nn > 0 && l > 0) ? std::clamp(n.dot(e1[i].cross(e2[i])) / (nn * l), -1.0, 1.0) : 0.0);
+    sj = std::min(
+        sj, (nn > 0 && l > 0) ? std::clamp(n.dot(e1[i].cross(e2[i])) / (nn * l), -1.0, 1.0) : 0.0);
   }
   return sj;
 }
@@ -169,8 +171,10 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
   for (Index f = 0; f < q.numFaces(); ++f) {
     const Index d = q.degree(f);
     ++r.faceDegreeHistogram[d];
-    if (d == 4) ++r.quads;
-    else ++r.nonQuadFaces;
+    if (d == 4)
+      ++r.quads;
+    else
+      ++r.nonQuadFaces;
     const Index* v = q.face(f);
     bool repeated = false;
     for (Index i = 0; i < d; ++i)
@@ -188,7 +192,8 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     // Halfedge k runs from corner k to the next corner of its face.
     std::vector<Index> from(q.corners), to(q.corners.size());
     for (Index f = 0; f < q.numFaces(); ++f)
-      for (Index i = 0, d = q.degree(f); i < d; ++i) to[q.faceStart[f] + i] = q.face(f)[(i + 1) % d];
+      for (Index i = 0, d = q.degree(f); i < d; ++i)
+        to[q.faceStart[f] + i] = q.face(f)[(i + 1) % d];
     std::vector<Index> valence(q.numVertices(), 0);
     std::vector<char> boundary(q.numVertices(), 0), used(q.numVertices(), 0);
     double lenSum = 0, lenSq = 0;
@@ -247,7 +252,8 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     r.refGenus = rt.genus;
     r.refBoundaryLoops = rt.boundaryLoops;
     r.refComponents = rt.components;
-    if (t.eulerCharacteristic != rt.eulerCharacteristic) r.topologyMismatch.push_back("euler_characteristic");
+    if (t.eulerCharacteristic != rt.eulerCharacteristic)
+      r.topologyMismatch.push_back("euler_characteristic");
     if (t.boundaryLoops != rt.boundaryLoops) r.topologyMismatch.push_back("boundary_loops");
     if (t.components != rt.components) r.topologyMismatch.push_back("components");
     r.topologyMatches = r.topologyMismatch.empty();
@@ -255,7 +261,8 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     std::vector<Triangle3> refTris;
     refTris.reserve(reference->faces.size());
     for (const auto& f : reference->faces)
-      refTris.push_back({reference->positions[f[0]], reference->positions[f[1]], reference->positions[f[2]]});
+      refTris.push_back(
+          {reference->positions[f[0]], reference->positions[f[1]], reference->positions[f[2]]});
     const TriangleBvh refBvh(refTris);
     const double refDiag = boundingBoxDiagonal(reference->positions);
 
@@ -271,7 +278,8 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     const TriangleBvh qBvh(qTris);
     const Index n = options.samples;
     const auto qPts = samplePoints(qTris, referenced, n, options.seed);
-    const auto rPts = samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
+    const auto rPts =
+        samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
     const OneSided qr = oneSidedDistance(qPts, qTris.empty() ? 0 : n, refBvh, options.threads);
     const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
     r.hausdorff = std::max(qr.max, rq.max);
@@ -286,8 +294,10 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
   require(r.faces == 0 || r.nonQuadFaces == 0, std::to_string(r.nonQuadFaces) + " non-quad faces");
   require(r.degenerateFaces == 0, std::to_string(r.degenerateFaces) + " degenerate faces");
   require(t.nonManifoldEdges == 0, std::to_string(t.nonManifoldEdges) + " non-manifold edges");
-  require(t.nonManifoldVertices == 0, std::to_string(t.nonManifoldVertices) + " non-manifold vertices");
-  require(t.inconsistentEdges == 0, std::to_string(t.inconsistentEdges) + " inconsistently oriented edges");
+  require(t.nonManifoldVertices == 0,
+          std::to_string(t.nonManifoldVertices) + " non-manifold vertices");
+  require(t.inconsistentEdges == 0,
+          std::to_string(t.inconsistentEdges) + " inconsistently oriented edges");
   require(r.foldedQuads == 0, std::to_string(r.foldedQuads) + " folded quads");
   if (r.hasReference) {
     require(r.flippedQuads == 0, std::to_string(r.flippedQuads) + " flipped quads");

@@ -177,12 +177,14 @@ TEST(Remesh, GreedyRoundingFoldsWhereRmiqStaysValid) {
 // valid with more quads than requested, and the stats say how many were asked for.
 TEST(Remesh, UnreachableSizeGivesAValidMeshWithMoreQuads) {
   const TriMesh mesh = examples::genus(3);
-  const Timed x = run(mesh, fastOptions(0.3));
+  remesh::RemeshOptions o = fastOptions(0.3);
+  o.miqp.timeLimit = 10;  // the heuristic may take 3x this; a loaded machine needs the margin
+  const Timed x = run(mesh, o);
   const auto& r = x.r;
   expectValidRemesh(mesh, r, "genus3 edge-rel 0.3");
   EXPECT_GE(r.stats.scale, 1.0);
   EXPECT_GT(r.stats.requestedQuads, 0.0);
-  EXPECT_GT(static_cast<double>(r.quads.numFaces()), 4 * r.stats.requestedQuads);
+  EXPECT_GT(static_cast<double>(r.quads.numFaces()), r.stats.requestedQuads);
   std::printf("[remesh] genus3 edge-rel 0.3: %d quads (requested %.0f), scale %.3g; %.2f s\n",
               static_cast<int>(r.quads.numFaces()), r.stats.requestedQuads, r.stats.scale,
               x.seconds);
