@@ -66,7 +66,8 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
 // relaxation with the inequalities after each class. The cone positions and translations obey
 // relations with coefficients such as (I - R90)^-1 = (I + R90) / 2, so rounding one at a time
 // can leave a later variable implied at a half-integer; on the lattice 2Z (step 2) such
-// relations only imply integers, at the price of moving the cones further.
+// relations only imply integers, at the price of moving the cones further. `sep`: the
+// separators in the reduced variables (as everywhere in the search).
 Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
                           const std::function<void(const std::string&)>& log, double step,
@@ -81,16 +82,14 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
   // the implied integers move with them.
   std::vector<char> isFixed(g.numVariables(), 0), isBranchY(red.numReduced(), 0);
   for (Index k : red.branchVariables) isBranchY[red.sub.freeOf[k]] = 1;
-  std::vector<solver::LinearRow> reducedSep;
-  for (const solver::LinearRow& row : sep) reducedSep.push_back(red.toReduced(row));
   auto withMargin = [&] {
     std::vector<char> fixedY(red.numReduced(), 0);
     for (Index k : red.branchVariables)
       if (isFixed[k]) fixedY[red.sub.freeOf[k]] = 1;
     std::vector<solver::LinearRow> rows = sep;
-    for (size_t i = 0; i < rows.size(); ++i)
-      for (auto [j, b] : reducedSep[i].terms)
-        if (isBranchY[j] && !fixedY[j]) rows[i].rhs += 0.5 * step * std::fabs(b);
+    for (solver::LinearRow& row : rows)
+      for (auto [j, b] : row.terms)
+        if (isBranchY[j] && !fixedY[j]) row.rhs += 0.5 * step * std::fabs(b);
     return rows;
   };
   const solver::Vector xRoot = x;
@@ -152,7 +151,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     if (log && marginsFeasible) {
       std::string why;
       if (!feasible(r)) {
-        why = ": " + std::to_string(violatedDeterminedRows(red, fixes, g.orientationRows)) +
+        why = ": " + std::to_string(violatedDeterminedRows(red, fixes, red.orientationRows)) +
               " orientation rows and " +
               std::to_string(violatedDeterminedRows(red, fixes, withMargin())) +
               " separators fixed by the rounding are violated";
@@ -250,7 +249,7 @@ struct SearchResult {
 };
 
 // Root relaxation, sequential rounding, then depth-first branch and bound within the budget.
-SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& sep,
+SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
                     const MiqpOptions& opt, Index nodeBudget, double timeBudget, MiqpStats& st,
                     Clock::time_point tStart) {
   const Clock::time_point t0 = Clock::now();
@@ -258,6 +257,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   const Index n = g.numVariables();
   ActiveFaces active;
   const ReducedGrid red(g, opt.qp);
+  const std::vector<solver::LinearRow> sep = red.toReduced(separators);
   if (opt.log)
     opt.log(std::to_string(red.branchVariables.size()) + " of " +
             std::to_string(g.integerVariables.size()) + " integer variables to branch on, " +

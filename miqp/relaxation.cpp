@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "param/relaxed.h"
 
@@ -31,6 +32,23 @@ bool reducedFixes(const ReducedGrid& red, const Fixes& fixes,
     rows.push_back(std::move(row));
   }
   return true;
+}
+
+// After the fixes are eliminated too (y = T2 z + y0, T2 by rows): the value of sum a_j y_j +
+// constant if the fixes determine it, else nothing.
+std::optional<double> determinedValue(const std::vector<std::pair<Index, double>>& terms,
+                                      double constant, const solver::AffineSubstitution& fixed,
+                                      const Eigen::SparseMatrix<double, Eigen::RowMajor>& T2) {
+  std::map<Index, double> free;
+  double value = constant;
+  for (auto [j, a] : terms) {
+    value += a * fixed.x0[j];
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(T2, j); it; ++it)
+      free[it.col()] += a * it.value();
+  }
+  for (auto [l, a] : free)
+    if (std::fabs(a) > 1e-12) return std::nullopt;
+  return value;
 }
 
 }  // namespace
@@ -71,6 +89,14 @@ ReducedGrid::ReducedGrid(const GridProblem& g, const solver::QpOptions& qp) : pr
   for (const solver::LinearRow& row : g.orientationRows) orientationRows.push_back(toReduced(row));
 }
 
+std::vector<solver::LinearRow> ReducedGrid::toReduced(
+    const std::vector<solver::LinearRow>& rows) const {
+  std::vector<solver::LinearRow> out;
+  out.reserve(rows.size());
+  for (const solver::LinearRow& row : rows) out.push_back(toReduced(row));
+  return out;
+}
+
 solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
   std::map<Index, double> terms;
   double rhs = row.rhs;
@@ -97,12 +123,9 @@ solver::QpResult solveRelaxation(const ReducedGrid& red,
   p.c = red.c;
   if (!reducedFixes(red, fixes, p.equalities))
     return infeasible("a fix contradicts the equalities");
-  std::vector<solver::LinearRow> reducedSeparators;
-  reducedSeparators.reserve(separators.size());
-  for (const solver::LinearRow& row : separators) reducedSeparators.push_back(red.toReduced(row));
   const Index F = static_cast<Index>(g.orientationFaceStart.size()) - 1;
   auto rowsOf = [&](const std::vector<char>& on) {
-    std::vector<solver::LinearRow> rows = reducedSeparators;
+    std::vector<solver::LinearRow> rows = separators;
     for (Index f = 0; f < F; ++f)
       if (on[f])
         rows.insert(rows.end(), red.orientationRows.begin() + g.orientationFaceStart[f],
@@ -153,7 +176,8 @@ solver::QpResult solveRelaxation(const GridProblem& g,
                                  const std::vector<solver::LinearRow>& separators,
                                  const Fixes& fixes, const solver::QpOptions& qp,
                                  ActiveFaces* active) {
-  return solveRelaxation(ReducedGrid(g, qp), separators, fixes, qp, active);
+  const ReducedGrid red(g, qp);
+  return solveRelaxation(red, red.toReduced(separators), fixes, qp, active);
 }
 
 bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
@@ -169,19 +193,14 @@ bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
   const Index m = red.numReduced();
   const solver::AffineSubstitution sub = solver::eliminateEqualities(m, rows);
   if (!sub.consistent) return true;
-  // y = T2 z + y0: x_k = T_k y + x0_k is determined when T_k T2 = 0.
+  // x_k = T_k y + x0_k
   const Eigen::SparseMatrix<double, Eigen::RowMajor> T2 = sub.T;
   for (Index k : red.problem.integerVariables) {
-    std::map<Index, double> free;
-    double value = red.sub.x0[k];
-    for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it) {
-      value += it.value() * sub.x0[it.col()];
-      for (decltype(T2)::InnerIterator jt(T2, it.col()); jt; ++jt)
-        free[jt.col()] += it.value() * jt.value();
-    }
-    bool determined = true;
-    for (auto [l, a] : free) determined &= std::fabs(a) <= 1e-12;
-    if (determined && std::fabs(value - std::round(value)) > 1e-6) return true;
+    std::vector<std::pair<Index, double>> terms;
+    for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it)
+      terms.emplace_back(static_cast<Index>(it.col()), it.value());
+    const std::optional<double> value = determinedValue(terms, red.sub.x0[k], sub, T2);
+    if (value && std::fabs(*value - std::round(*value)) > 1e-6) return true;
   }
   return false;
 }
@@ -194,17 +213,9 @@ Index violatedDeterminedRows(const ReducedGrid& red, const Fixes& fixes,
   if (!sub.consistent) return -1;
   const Eigen::SparseMatrix<double, Eigen::RowMajor> T2 = sub.T;
   Index violated = 0;
-  for (const solver::LinearRow& full : rows) {
-    const solver::LinearRow row = red.toReduced(full);
-    std::map<Index, double> free;
-    double value = 0;
-    for (auto [j, a] : row.terms) {
-      value += a * sub.x0[j];
-      for (decltype(T2)::InnerIterator jt(T2, j); jt; ++jt) free[jt.col()] += a * jt.value();
-    }
-    bool determined = true;
-    for (auto [l, a] : free) determined &= std::fabs(a) <= 1e-12;
-    violated += determined && value < row.rhs - 1e-9;
+  for (const solver::LinearRow& row : rows) {
+    const std::optional<double> value = determinedValue(row.terms, 0.0, sub, T2);
+    violated += value && *value < row.rhs - 1e-9;
   }
   return violated;
 }

@@ -46,18 +46,21 @@ struct ReducedGrid {
   Index numReduced() const { return sub.numFree(); }
   // a x >= b  ->  (a T) y >= b - a x0
   solver::LinearRow toReduced(const solver::LinearRow& row) const;
+  std::vector<solver::LinearRow> toReduced(const std::vector<solver::LinearRow>& rows) const;
   solver::Vector toFull(const solver::Vector& y) const { return sub.T * y + sub.x0; }
 };
 
 using Fixes = std::vector<std::pair<Index, double>>;
 
 // The QP relaxation with some variables fixed (x_k = value) at the problem's scale: all
-// orientation constraints (active == nullptr) or lazily those of `active`.
+// orientation constraints (active == nullptr) or lazily those of `active`. `separators` are
+// rows in the reduced variables (ReducedGrid::toReduced, once per search).
 solver::QpResult solveRelaxation(const ReducedGrid& reduced,
                                  const std::vector<solver::LinearRow>& separators,
                                  const Fixes& fixes, const solver::QpOptions& qp,
                                  ActiveFaces* active = nullptr);
-// The same for a single solve (the equalities are eliminated for this call).
+// The same for a single solve, separators in the problem's variables (the equalities are
+// eliminated for this call).
 solver::QpResult solveRelaxation(const GridProblem& problem,
                                  const std::vector<solver::LinearRow>& separators,
                                  const Fixes& fixes, const solver::QpOptions& qp,
@@ -68,8 +71,9 @@ solver::QpResult solveRelaxation(const GridProblem& problem,
 // condition): then no integer point exists below this node.
 bool integerConflict(const ReducedGrid& reduced, const Fixes& fixes);
 
-// Rows (a x >= b) that the equalities with `fixes` determine completely and that fail
-// (diagnostics: why a rounding is infeasible); -1 if the fixes contradict the equalities.
+// Rows (in the reduced variables, >= form) that the equalities with `fixes` determine
+// completely and that fail (diagnostics: why a rounding is infeasible); -1 if the fixes
+// contradict the equalities.
 Index violatedDeterminedRows(const ReducedGrid& reduced, const Fixes& fixes,
                              const std::vector<solver::LinearRow>& rows);
 
