@@ -29,16 +29,23 @@ Index releaseFeatureLines(ParamVariables& vars, Drop&& drop) {
   return dropped;
 }
 
-// Feature lines can pin all three corners of a triangle to one iso-line (two feature curves
-// that the field makes the same iso-line, one triangle apart): no map is then valid. Such
-// triangles are found exactly after eliminating the equalities (their u or v rows coincide),
-// and the feature-line rows through their corners on that coordinate are dropped.
-void dropFlatteningFeatureLines(const TriMesh& mesh, const field::ChartLayout& layout, ParamVariables& vars) {
+// Feature lines can make a triangle impossible to orient, found exactly after eliminating the
+// equalities, before any solve:
+//  - they pin all three corners to one iso-line (two feature curves that the field makes the
+//    same iso-line, one triangle apart): its u or v rows coincide;
+//  - its own orientation constraints (4) cannot hold together with them (an acute triangle
+//    between two feature curves that must meet at a right angle, noise creases).
+// The feature-line rows through such a triangle's vertices are dropped (by vertex: a line may
+// constrain another wedge of the vertex, across a seam, than the triangle's own corner).
+void dropInfeasibleFeatureLines(const TriMesh& mesh, const field::ChartLayout& layout,
+                                const std::vector<double>& faceEdgeLength,
+                                const RelaxedOptions& options, ParamVariables& vars) {
   for (int pass = 0; pass < 8 && !vars.featureLines.empty(); ++pass) {
     std::vector<solver::LinearRow> rows = vars.transitions;
     rows.insert(rows.end(), vars.featureLines.begin(), vars.featureLines.end());
     rows.insert(rows.end(), vars.anchors.begin(), vars.anchors.end());
     const solver::AffineSubstitution sub = solver::eliminateEqualities(vars.numVariables(), rows);
+    if (!sub.consistent) return;  // the solver reports it
     const Eigen::SparseMatrix<double, Eigen::RowMajor> T = sub.T;
     auto sameRow = [&](Index a, Index b) {
       if (sub.x0[a] != sub.x0[b] || T.row(a).nonZeros() != T.row(b).nonZeros()) return false;
@@ -47,40 +54,53 @@ void dropFlatteningFeatureLines(const TriMesh& mesh, const field::ChartLayout& l
         if (ia.col() != ib.col() || ia.value() != ib.value()) return false;
       return true;
     };
-    std::vector<char> release(vars.numVariables(), 0);
+    std::vector<char> onFeature(mesh.numVertices(), 0), release(mesh.numVertices(), 0);
+    for (const solver::LinearRow& row : vars.featureLines)
+      for (auto [k, a] : row.terms)
+        if (k < 2 * vars.numWedges) onFeature[layout.wedgeVertex[k / 2]] = 1;
     bool any = false;
     for (Index f = 0; f < mesh.numFaces(); ++f) {
+      const auto& fv = mesh.faces[f];
+      if (!onFeature[fv[0]] && !onFeature[fv[1]] && !onFeature[fv[2]]) continue;
       Index w[3];
       for (int i = 0; i < 3; ++i) w[i] = layout.cornerWedge[3 * f + i];
+      bool bad = false;
       for (int coord = 0; coord < 2; ++coord) {
         auto var = [&](int i) { return coord ? vars.v(w[i]) : vars.u(w[i]); };
-        if (sameRow(var(0), var(1)) && sameRow(var(1), var(2))) {
-          for (int i = 0; i < 3; ++i) release[var(i)] = 1;
-          any = true;
-        }
+        bad = bad || (sameRow(var(0), var(1)) && sameRow(var(1), var(2)));
       }
+      if (!bad && options.orientationConstraints) {
+        const TriangleConstraints tc =
+            orientationConstraints(mesh, layout, vars, f, faceEdgeLength[f], options.orientation);
+        bad = !solver::feasibleWithEqualities(sub, T, tc.rows, options.qp);
+      }
+      if (!bad) continue;
+      for (Index v : fv) release[v] = 1;
+      any = true;
     }
     if (!any) return;
     if (releaseFeatureLines(vars, [&](size_t i) {
           for (auto [k, a] : vars.featureLines[i].terms)
-            if (release[k]) return true;
+            if (k < 2 * vars.numWedges && release[layout.wedgeVertex[k / 2]]) return true;
           return false;
         }) == 0)
-      return;  // flat for another reason: leave it to the solver
+      return;  // impossible for another reason: left to the solver
   }
 }
 
 }  // namespace
 
-ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn, const field::FeatureGraph& features,
-                               const field::CrossField& field, const field::Singularities& sing,
-                               const field::ChartLayout& layout, const RelaxedOptions& options) {
+ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn,
+                               const field::FeatureGraph& features, const field::CrossField& field,
+                               const field::Singularities& sing, const field::ChartLayout& layout,
+                               const RelaxedOptions& options) {
   ParamProblem p;
   p.vars = buildVariables(mesh, conn, features, field, sing, layout, options.variables);
   const Index nf = mesh.numFaces();
   p.faceEdgeLength.resize(nf);
   const SizingOptions& s = options.sizing;
-  const double uniform = s.edgeLength > 0 ? s.edgeLength : s.edgeRel * boundingBoxDiagonal(mesh.positions);
+  const double uniform =
+      s.edgeLength > 0 ? s.edgeLength : s.edgeRel * boundingBoxDiagonal(mesh.positions);
   if (!(uniform > 0) && s.vertexSizing.empty())
     throw Error(ErrorCode::Usage, "the target edge length must be positive");
   for (Index f = 0; f < nf; ++f) {
@@ -90,14 +110,16 @@ ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn, co
     }
     double h = 0;
     for (Index v : mesh.faces[f]) h += s.vertexSizing[v] / 3.0;
-    if (!(h > 0)) throw Error(ErrorCode::Usage, "sizing: non-positive edge length at face " + std::to_string(f));
+    if (!(h > 0))
+      throw Error(ErrorCode::Usage,
+                  "sizing: non-positive edge length at face " + std::to_string(f));
     p.faceEdgeLength[f] = h;
   }
   p.energyOptions = options.energy;
   p.energy = assembleEnergy(mesh, layout, p.vars, p.faceEdgeLength, options.energy);
   p.qp.Q = p.energy.Q;
   p.qp.c = p.energy.c;
-  dropFlatteningFeatureLines(mesh, layout, p.vars);
+  dropInfeasibleFeatureLines(mesh, layout, p.faceEdgeLength, options, p.vars);
   for (const auto* rows : {&p.vars.transitions, &p.vars.featureLines, &p.vars.anchors})
     p.qp.equalities.insert(p.qp.equalities.end(), rows->begin(), rows->end());
   return p;
@@ -117,8 +139,9 @@ FlipCount countFlips(const std::vector<Vec2>& uv) {
 namespace {
 
 // The lazy loop of Sec. 3.4: solve, add the violated constraints of flipped triangles, repeat.
-void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout, const RelaxedOptions& options,
-                     const solver::QpSession& session, RelaxedMap& r, std::vector<char>& faceDone) {
+void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout,
+                     const RelaxedOptions& options, const solver::QpSession& session, RelaxedMap& r,
+                     std::vector<char>& faceDone) {
   const ParamProblem& p = r.problem;
   const Index nf = mesh.numFaces();
   auto solve = [&]() {
@@ -127,6 +150,7 @@ void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout, cons
     r.message = res.message;
     r.interiorPointIterations += res.iterations;
     r.x = res.x;
+    r.orientationDuals = res.duals;
     return res.status == solver::QpStatus::Optimal;
   };
   std::vector<std::uint16_t> rowsAdded(nf, 0);  // per face: bit k = its k-th constraint is active
@@ -138,6 +162,7 @@ void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout, cons
       if (rowsAdded[f] >> k & 1) continue;
       if (onlyViolated && rowValue(tc.rows[k], r.x) >= 0.5) continue;
       r.orientationRows.push_back(tc.rows[k]);
+      r.orientationRowFace.push_back(f);
       rowsAdded[f] |= static_cast<std::uint16_t>(1u << k);
       any = true;
     }
@@ -186,9 +211,10 @@ void rebuildEqualities(ParamProblem& p) {
 
 }  // namespace
 
-RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn, const field::FeatureGraph& features,
-                             const field::CrossField& field, const field::Singularities& sing,
-                             const field::ChartLayout& layout, const RelaxedOptions& options) {
+RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
+                             const field::FeatureGraph& features, const field::CrossField& field,
+                             const field::Singularities& sing, const field::ChartLayout& layout,
+                             const RelaxedOptions& options) {
   RelaxedMap r;
   r.problem = buildParamProblem(mesh, conn, features, field, sing, layout, options);
   ParamProblem& p = r.problem;
@@ -199,39 +225,57 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn, cons
   // the whole problem infeasible: its feature lines are released and the stage starts again.
   for (int attempt = 0;; ++attempt) {
     r.orientationRows.clear();
+    r.orientationRowFace.clear();
     r.constrainedFaces = r.virtualSplits = 0;
     r.lazyRounds = 0;
     const solver::QpSession session(p.qp, options.qp);  // elimination and Hessian once
     std::vector<char> faceDone(nf, 0);
     lazyOrientation(mesh, layout, options, session, r, faceDone);
-    if (r.status != solver::QpStatus::Infeasible || p.vars.featureLines.empty() || attempt >= 5) break;
+    if (r.status != solver::QpStatus::Infeasible || p.vars.featureLines.empty() || attempt >= 5)
+      break;
     if (attempt >= 3) {
       // Last resorts: sharp features only guide the field; then boundaries too.
       const bool keepBoundary = attempt == 3;
-      releaseFeatureLines(p.vars, [&](size_t i) { return !(keepBoundary && p.vars.featureLineOnBoundary[i]); });
+      releaseFeatureLines(
+          p.vars, [&](size_t i) { return !(keepBoundary && p.vars.featureLineOnBoundary[i]); });
       r.featuresReleased = keepBoundary ? "sharp" : "all";
       rebuildEqualities(p);
       continue;
     }
-    std::vector<char> release(p.vars.numVariables(), 0);
+    // Feature lines are released by mesh vertex: a line may constrain another wedge of a
+    // culprit's vertex (across a seam) than the culprit's own corner.
+    std::vector<char> releasedVertex(mesh.numVertices(), 0), blamed(nf, 0);
     Index culprits = 0;
+    auto blame = [&](Index f) {
+      if (blamed[f]) return;
+      blamed[f] = 1;
+      ++culprits;
+      for (Index v : mesh.faces[f]) releasedVertex[v] = 1;
+    };
+    const auto touches = [&](size_t i) {
+      for (auto [k, a] : p.vars.featureLines[i].terms)
+        if (k < 2 * p.vars.numWedges && releasedVertex[layout.wedgeVertex[k / 2]]) return true;
+      return false;
+    };
     for (Index f = 0; f < nf; ++f) {
       if (!faceDone[f]) continue;
       const TriangleConstraints tc =
           orientationConstraints(mesh, layout, p.vars, f, p.faceEdgeLength[f], options.orientation);
-      if (session.feasibleWithEqualities(tc.rows)) continue;
-      ++culprits;
-      for (int i = 0; i < 3; ++i) {
-        const Index w = layout.cornerWedge[3 * f + i];
-        release[p.vars.u(w)] = release[p.vars.v(w)] = 1;
-      }
+      if (!session.feasibleWithEqualities(tc.rows)) blame(f);
     }
-    const auto touches = [&](size_t i) {
-      for (auto [k, a] : p.vars.featureLines[i].terms)
-        if (release[k]) return true;
-      return false;
-    };
-    if (culprits) releaseFeatureLines(p.vars, touches);
+    Index dropped = culprits ? releaseFeatureLines(p.vars, touches) : 0;
+    // No feature line at a single infeasible triangle: the conflict spans several. The interior
+    // point's multipliers diverge on exactly the rows that cannot hold together (a Farkas
+    // certificate), so the triangles of the rows with the largest multipliers are blamed.
+    if (dropped == 0 &&
+        r.orientationDuals.size() == static_cast<Index>(r.orientationRowFace.size()) &&
+        r.orientationDuals.size() > 0) {
+      const double zMax = r.orientationDuals.maxCoeff();
+      for (Index i = 0; i < r.orientationDuals.size(); ++i)
+        if (r.orientationDuals[i] >= 1e-3 * zMax) blame(r.orientationRowFace[i]);
+      dropped = releaseFeatureLines(p.vars, touches);
+    }
+    if (dropped == 0) attempt = std::max(attempt, 2);  // nothing local to release: the last resorts
     rebuildEqualities(p);
     r.releasedFaces += culprits;
   }

@@ -35,12 +35,13 @@ struct ParamProblem {
   ParamVariables vars;
   Energy energy;
   EnergyOptions energyOptions;
-  solver::QuadraticProblem qp;        // equalities: transitions, feature lines, anchors
+  solver::QuadraticProblem qp;         // equalities: transitions, feature lines, anchors
   std::vector<double> faceEdgeLength;  // h_t per face, world units
 };
 
-ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn, const field::FeatureGraph& features,
-                               const field::CrossField& field, const field::Singularities& singularities,
+ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn,
+                               const field::FeatureGraph& features, const field::CrossField& field,
+                               const field::Singularities& singularities,
                                const field::ChartLayout& layout, const RelaxedOptions& options);
 
 struct FlipCount {
@@ -52,22 +53,26 @@ FlipCount countFlips(const std::vector<Vec2>& cornerUV);
 struct RelaxedMap {
   ParamProblem problem;
   solver::Vector x;
-  ParamMesh map;                                    // mesh + corner UVs
-  std::vector<solver::LinearRow> orientationRows;   // the active orientation constraints
+  ParamMesh map;                                   // mesh + corner UVs
+  std::vector<solver::LinearRow> orientationRows;  // the active orientation constraints
+  std::vector<Index> orientationRowFace;           // the triangle of each of them
+  solver::Vector orientationDuals;                 // their multipliers in the last solve
   Index constrainedFaces = 0, virtualSplits = 0;
   int lazyRounds = 0;
-  int interiorPointIterations = 0;               // summed over the lazy rounds
-  Index flippedUnconstrained = -1;                  // flipped + degenerate before any constraint
-  Index releasedFaces = 0;                          // triangles whose feature lines were released
-  std::string featuresReleased = "none";           // "sharp" / "all": feature lines given up to stay feasible
-  FlipCount flips;                                  // of the result
-  double energy = 0;                                // E2 of the result
+  int interiorPointIterations = 0;  // summed over the lazy rounds
+  Index flippedUnconstrained = -1;  // flipped + degenerate before any constraint
+  Index releasedFaces = 0;          // triangles whose feature lines were released
+  std::string featuresReleased =
+      "none";         // "sharp" / "all": feature lines given up to stay feasible
+  FlipCount flips;    // of the result
+  double energy = 0;  // E2 of the result
   solver::QpStatus status = solver::QpStatus::Optimal;
   std::string message;
 };
 
-RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn, const field::FeatureGraph& features,
-                             const field::CrossField& field, const field::Singularities& singularities,
+RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
+                             const field::FeatureGraph& features, const field::CrossField& field,
+                             const field::Singularities& singularities,
                              const field::ChartLayout& layout, const RelaxedOptions& options = {});
 
 }  // namespace rmiq::param

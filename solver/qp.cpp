@@ -51,10 +51,14 @@ void finish(const QuadraticProblem& p, const std::vector<LinearRow>& inequalitie
 
 const char* toString(QpStatus s) {
   switch (s) {
-    case QpStatus::Optimal: return "optimal";
-    case QpStatus::Infeasible: return "infeasible";
-    case QpStatus::IterationLimit: return "iteration_limit";
-    case QpStatus::NumericalFailure: return "numerical_failure";
+    case QpStatus::Optimal:
+      return "optimal";
+    case QpStatus::Infeasible:
+      return "infeasible";
+    case QpStatus::IterationLimit:
+      return "iteration_limit";
+    case QpStatus::NumericalFailure:
+      return "numerical_failure";
   }
   return "unknown";
 }
@@ -68,7 +72,7 @@ struct QpSession::Impl {
   QpOptions opt;
   AffineSubstitution sub;
   SparseMatrix H;
-  Vector h, yFree;  // unconstrained minimizer of the reduced problem
+  Vector h, yFree;      // unconstrained minimizer of the reduced problem
   SparseCholesky chol;  // of H
   bool factored = false;
   // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
@@ -79,11 +83,14 @@ struct QpSession::Impl {
 
 namespace {
 
-bool sameRow(const LinearRow& a, const LinearRow& b) { return a.rhs == b.rhs && a.terms == b.terms; }
+bool sameRow(const LinearRow& a, const LinearRow& b) {
+  return a.rhs == b.rhs && a.terms == b.terms;
+}
 
 }  // namespace
 
-QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt) : impl_(std::make_unique<Impl>()) {
+QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.problem.Q = p.Q;
   m.problem.c = p.c;
@@ -106,21 +113,30 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt) : impl_(st
 
 QpSession::~QpSession() = default;
 
-QpResult solveQp(const QuadraticProblem& p, const QpOptions& opt) { return QpSession(p, opt).solve(p.inequalities); }
+QpResult solveQp(const QuadraticProblem& p, const QpOptions& opt) {
+  return QpSession(p, opt).solve(p.inequalities);
+}
 
 bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const {
   const Impl& m = *impl_;
   if (!m.sub.consistent) return false;
   if (m.Trows.rows() != m.sub.T.rows()) m.Trows = m.sub.T;
-  std::vector<Index> local(m.sub.numFree(), kInvalid);
+  return solver::feasibleWithEqualities(m.sub, m.Trows, rows, m.opt);
+}
+
+bool feasibleWithEqualities(const AffineSubstitution& sub,
+                            const Eigen::SparseMatrix<double, Eigen::RowMajor>& Trows,
+                            const std::vector<LinearRow>& rows, const QpOptions& opt) {
+  if (!sub.consistent) return false;
+  std::vector<Index> local(sub.numFree(), kInvalid);
   Index k = 0;
   QuadraticProblem q;
   for (const LinearRow& row : rows) {
     LinearRow r;
     r.rhs = row.rhs;
     for (auto [v, a] : row.terms) {
-      r.rhs -= a * m.sub.x0[v];
-      for (decltype(m.Trows)::InnerIterator it(m.Trows, v); it; ++it) {
+      r.rhs -= a * sub.x0[v];
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Trows, v); it; ++it) {
         Index& l = local[it.col()];
         if (l == kInvalid) l = k++;
         r.terms.emplace_back(l, a * it.value());
@@ -136,13 +152,173 @@ bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const
   q.Q.resize(k, k);
   q.Q.setIdentity();
   q.c = Vector::Zero(k);
-  return solveQp(q, m.opt).status == QpStatus::Optimal;
+  return solveQp(q, opt).status == QpStatus::Optimal;
 }
 
 QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
   QpResult r = solve(inequalities, true);
-  if (r.status == QpStatus::NumericalFailure && !inequalities.empty()) r = solve(inequalities, false);
+  if (r.status == QpStatus::NumericalFailure && !inequalities.empty())
+    r = solve(inequalities, false);
   return r;
+}
+
+namespace {
+
+// Mehrotra predictor-corrector on  min 1/2 y'Hy + h'y  s.t.  C y - s = d,  s >= 0,  dual z >= 0.
+// `newton(rd, rp, rc, dy, ds, dz)` solves one linearized KKT system; the two paths below differ
+// only in how (the low-rank one also keeps y implicit).
+struct IpmState {
+  Vector s, z;
+  int iterations = 0;
+  QpStatus status = QpStatus::IterationLimit;
+  std::string message;
+};
+
+double stepTo(const Vector& x, const Vector& dx, double tau) {
+  return std::min(1.0, tau * maxStep(x, dx));
+}
+
+}  // namespace
+
+// Few inequalities (k): every iterate lies in the span y = yFree + Z a with Z = H^-1 C^T, so the
+// dual residual H y + h - C^T z is exactly C^T (a - z), the primal one K a - s - b with K = C Z,
+// b = d - C yFree, and every Newton system is the dense k x k (K + S/Z). No sparse solve is done
+// inside the iteration; y is formed once at the end. (Equivalent to the Woodbury form of the
+// full system, without its per-iteration solve with H.)
+static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const SparseMatrix& Ct,
+                                const QpOptions& opt, double scaleD, double scaleP, Vector& a,
+                                IpmState& st) {
+  const Index m = K.rows();
+  a = Vector::Zero(m);
+  st.s = (-b).cwiseMax(1.0);
+  st.z = Vector::Ones(m);
+  Vector& s = st.s;
+  Vector& z = st.z;
+  const double diagMax = std::max(1e-300, K.diagonal().cwiseAbs().maxCoeff());
+  for (int it = 0; it < opt.maxIterations; ++it) {
+    st.iterations = it + 1;
+    const Vector g = z - a;  // dy = Z (g + dz)
+    const Vector rp = K * a - s - b;
+    const double rdNorm = (Ct * g).lpNorm<Eigen::Infinity>();
+    const double mu = s.dot(z) / m;
+    if (rdNorm <= opt.tolerance * scaleD &&
+        rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP && mu <= opt.tolerance) {
+      st.status = QpStatus::Optimal;
+      return;
+    }
+    if (!(z.lpNorm<Eigen::Infinity>() < 1e14)) {  // unbounded duals: no interior point exists
+      st.status = QpStatus::Infeasible;
+      st.message = "the inequality constraints have no feasible point";
+      return;
+    }
+    // Dependent rows make K singular; once s/z underflows against K the system is semidefinite:
+    // a growing diagonal shift only damps the step (the residuals decide convergence).
+    Eigen::MatrixXd D = K;
+    D.diagonal() += s.cwiseQuotient(z);
+    Eigen::LDLT<Eigen::MatrixXd> small(D);
+    for (double shift = 1e-14 * diagMax; small.info() != Eigen::Success && shift <= 1e-4 * diagMax;
+         shift *= 100) {
+      Eigen::MatrixXd Ds = D;
+      Ds.diagonal().array() += shift;
+      small.compute(Ds);
+    }
+    if (small.info() != Eigen::Success) {
+      st.status = QpStatus::NumericalFailure;
+      st.message = "the interior-point system is singular";
+      return;
+    }
+    const Vector Kg = K * g;
+    auto step = [&](const Vector& rc, Vector& da, Vector& ds, Vector& dz) {
+      dz = small.solve(Vector(rc.cwiseQuotient(z) - rp - Kg));
+      da = g + dz;
+      ds = (rc - s.cwiseProduct(dz)).cwiseQuotient(z);
+    };
+    Vector daA, dsA, dzA;
+    step(-s.cwiseProduct(z), daA, dsA, dzA);  // affine scaling (predictor)
+    const double muAff = (s + maxStep(s, dsA) * dsA).dot(z + maxStep(z, dzA) * dzA) / m;
+    const double sigma = std::pow(muAff / mu, 3);
+    Vector da, ds, dz;
+    step(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu), da, ds, dz);
+    const double tau = std::max(0.9, 1.0 - mu);
+    const double ap = stepTo(s, ds, tau), ad = stepTo(z, dz, tau);
+    a += ap * da;
+    s += ap * ds;
+    z += ad * dz;
+    if (!a.allFinite() || !z.allFinite()) {
+      st.status = QpStatus::NumericalFailure;
+      st.message = "the interior-point iteration diverged";
+      return;
+    }
+  }
+}
+
+// Many inequalities: M = H + C^T (Z/S) C is factorized at every iteration.
+static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const SparseMatrix& C,
+                                const Vector& d, const QpOptions& opt, double scaleD, double scaleP,
+                                Vector& y, IpmState& st) {
+  const Index m = C.rows();
+  const SparseMatrix Ct = C.transpose();
+  st.s = (C * y - d).cwiseMax(1.0);
+  st.z = Vector::Ones(m);
+  Vector& s = st.s;
+  Vector& z = st.z;
+  SparseCholesky chol;
+  Index patternNnz = -1;
+  for (int it = 0; it < opt.maxIterations; ++it) {
+    st.iterations = it + 1;
+    const Vector rd = H * y + h - Ct * z;
+    const Vector rp = C * y - s - d;
+    const double mu = s.dot(z) / m;
+    if (rd.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleD &&
+        rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP && mu <= opt.tolerance) {
+      st.status = QpStatus::Optimal;
+      return;
+    }
+    if (!(z.lpNorm<Eigen::Infinity>() < 1e14)) {
+      st.status = QpStatus::Infeasible;
+      st.message = "the inequality constraints have no feasible point";
+      return;
+    }
+    const Vector w = z.cwiseQuotient(s);
+    SparseMatrix M = H + Ct * w.asDiagonal() * C;
+    if (M.nonZeros() != patternNnz) chol.analyzePattern(M), patternNnz = M.nonZeros();
+    // Large barrier weights make M numerically semidefinite late in the iteration: retry with a
+    // growing diagonal shift (it only damps the Newton step; the residuals decide convergence).
+    bool factored = chol.factorize(M);
+    const double diagMax = M.diagonal().cwiseAbs().maxCoeff();
+    for (double shift = 1e-14 * diagMax; !factored && shift <= 1e-6 * diagMax; shift *= 100) {
+      SparseMatrix Ms = M;
+      for (Index i = 0; i < Ms.rows(); ++i) Ms.coeffRef(i, i) += shift;
+      factored = chol.factorize(Ms);
+    }
+    if (!factored) {
+      st.status = QpStatus::NumericalFailure;
+      st.message = "factorization of the interior-point system failed";
+      return;
+    }
+    auto step = [&](const Vector& rc, Vector& dy, Vector& ds, Vector& dz) {
+      const Vector v = (rc - z.cwiseProduct(rp)).cwiseQuotient(s);
+      dy = chol.solve(Vector(-rd + Ct * v));
+      ds = C * dy + rp;
+      dz = (rc - z.cwiseProduct(ds)).cwiseQuotient(s);
+    };
+    Vector dyA, dsA, dzA;
+    step(-s.cwiseProduct(z), dyA, dsA, dzA);  // affine scaling (predictor)
+    const double muAff = (s + maxStep(s, dsA) * dsA).dot(z + maxStep(z, dzA) * dzA) / m;
+    const double sigma = std::pow(muAff / mu, 3);
+    Vector dy, ds, dz;
+    step(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu), dy, ds, dz);
+    const double tau = std::max(0.9, 1.0 - mu);
+    const double ap = stepTo(s, ds, tau), ad = stepTo(z, dz, tau);
+    y += ap * dy;
+    s += ap * ds;
+    z += ad * dz;
+    if (!y.allFinite()) {
+      st.status = QpStatus::NumericalFailure;
+      st.message = "the interior-point iteration diverged";
+      return;
+    }
+  }
 }
 
 QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allowLowRank) const {
@@ -163,36 +339,38 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     return r;
   }
   const SparseMatrix& T = sub.T;
-  const SparseMatrix& H = session.H;
-  const Vector& h = session.h;
   Vector gRhs;
   const SparseMatrix G = rowsToMatrix(inequalities, n, gRhs);
   const SparseMatrix C = G * T;
   const Vector d = gRhs - G * sub.x0;
   auto done = [&](QpResult& res) { finish(session.problem, inequalities, res); };
-  Vector y = session.yFree;
   if (T.cols() == 0) {  // nothing free: x0 is the only candidate
     r.x = sub.x0;
     const Vector slack = G * r.x - gRhs;
-    r.status = slack.size() == 0 || slack.minCoeff() >= 0 ? QpStatus::Optimal : QpStatus::Infeasible;
-    if (r.status == QpStatus::Infeasible) r.message = "the equalities fix every variable and violate an inequality";
+    r.status =
+        slack.size() == 0 || slack.minCoeff() >= 0 ? QpStatus::Optimal : QpStatus::Infeasible;
+    if (r.status == QpStatus::Infeasible)
+      r.message = "the equalities fix every variable and violate an inequality";
     done(r);
     return r;
   }
+  Vector y = session.yFree;
   if (C.rows() == 0) {
     r.x = T * y + sub.x0;
     r.status = y.allFinite() ? QpStatus::Optimal : QpStatus::NumericalFailure;
     done(r);
     return r;
   }
-  SparseCholesky chol;
   const QpOptions& opt = session.opt;
-  // Low-rank path (Woodbury): Z = H^-1 C^T, K = C Z; then every Newton system is k x k.
+  const double scaleD = 1.0 + session.h.lpNorm<Eigen::Infinity>();
+  const double scaleP = 1.0 + d.lpNorm<Eigen::Infinity>();
   // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
-  const bool lowRank = allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
-                       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
-  Eigen::MatrixXd Z, K;
+  const bool lowRank =
+      allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
+      static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
+  IpmState st;
   if (lowRank) {
+    // Z = H^-1 C^T; the columns of rows seen in an earlier solve of this session are reused.
     size_t reuse = std::min(session.cachedRows.size(), inequalities.size());
     for (size_t i = 0; i < reuse; ++i)
       if (!sameRow(session.cachedRows[i], inequalities[i])) {
@@ -200,107 +378,25 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
         break;
       }
     const Index k = C.rows(), old = static_cast<Index>(reuse);
-    Z.resize(T.cols(), k);
+    Eigen::MatrixXd Z(T.cols(), k);
     if (old) Z.leftCols(old) = session.cachedZ.leftCols(old);
     if (k > old) {
       const SparseMatrix newRows = C.bottomRows(k - old);
       Z.rightCols(k - old) = session.chol.solveMany(Eigen::MatrixXd(newRows.transpose()));
     }
+    const Eigen::MatrixXd K = C * Z;
+    Vector a;
+    interiorPointInSpan(K, d - C * y, SparseMatrix(C.transpose()), opt, scaleD, scaleP, a, st);
+    y += Z * a;
     session.cachedRows = inequalities;
-    session.cachedZ = Z;
-    K = C * Z;
+    session.cachedZ = std::move(Z);
+  } else {
+    interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
   }
-
-  // Interior point on  min 1/2 y'Hy + h'y  s.t.  C y - s = d,  s >= 0,  dual z >= 0.
-  const Index m = C.rows();
-  const SparseMatrix Ct = C.transpose();
-  Vector s = (C * y - d).cwiseMax(1.0);
-  Vector z = Vector::Ones(m);
-  const double scaleD = 1.0 + h.lpNorm<Eigen::Infinity>();
-  const double scaleP = 1.0 + d.lpNorm<Eigen::Infinity>();
-  Index patternNnz = -1;
-  r.status = QpStatus::IterationLimit;
-  for (int it = 0; it < opt.maxIterations; ++it) {
-    r.iterations = it;
-    const Vector rd = H * y + h - Ct * z;
-    const Vector rp = C * y - s - d;
-    const double mu = s.dot(z) / m;
-    if (rd.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleD &&
-        rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP && mu <= opt.tolerance) {
-      r.status = QpStatus::Optimal;
-      break;
-    }
-    if (!(z.lpNorm<Eigen::Infinity>() < 1e14)) {  // unbounded duals: no interior point exists
-      r.status = QpStatus::Infeasible;
-      r.message = "the inequality constraints have no feasible point";
-      break;
-    }
-    Eigen::LDLT<Eigen::MatrixXd> small;
-    Vector g0, Cg0;  // low-rank path: -H^-1 rd (one solve with the factor of H, exact residual)
-    if (lowRank) {
-      g0 = session.chol.solve(Vector(-rd));
-      Cg0 = C * g0;
-      Eigen::MatrixXd D = K;
-      D.diagonal() += s.cwiseQuotient(z);
-      small.compute(D);
-      if (small.info() != Eigen::Success) {
-        r.status = QpStatus::NumericalFailure;
-        r.message = "the interior-point system is singular";
-        break;
-      }
-    } else {
-      const Vector w = z.cwiseQuotient(s);
-      SparseMatrix M = H + Ct * w.asDiagonal() * C;
-      if (M.nonZeros() != patternNnz) chol.analyzePattern(M), patternNnz = M.nonZeros();
-      // Large barrier weights make M numerically semidefinite late in the iteration: retry with a
-      // growing diagonal shift (it only damps the Newton step; the residuals decide convergence).
-      bool factored = chol.factorize(M);
-      const double diagMax = M.diagonal().cwiseAbs().maxCoeff();
-      for (double shift = 1e-14 * diagMax; !factored && shift <= 1e-6 * diagMax; shift *= 100) {
-        SparseMatrix Ms = M;
-        for (Index i = 0; i < Ms.rows(); ++i) Ms.coeffRef(i, i) += shift;
-        factored = chol.factorize(Ms);
-      }
-      if (!factored) {
-        r.status = QpStatus::NumericalFailure;
-        r.message = "factorization of the interior-point system failed";
-        break;
-      }
-    }
-    // One Newton step for a complementarity target rc (= S Z e target terms).
-    auto step = [&](const Vector& rc, Vector& dy, Vector& ds, Vector& dz) {
-      if (lowRank) {
-        // Dual Schur form: dy = g0 + Z dz with g0 = -H^-1 rd, and
-        // (K + S/Z) dz = rc/z - rp - C g0; ds from complementarity (no cancellation near s = 0).
-        dz = small.solve(Vector(rc.cwiseQuotient(z) - rp - Cg0));
-        dy = g0 + Z * dz;
-        ds = (rc - s.cwiseProduct(dz)).cwiseQuotient(z);
-        return;
-      }
-      const Vector v = (rc - z.cwiseProduct(rp)).cwiseQuotient(s);
-      dy = chol.solve(Vector(-rd + Ct * v));
-      ds = C * dy + rp;
-      dz = (rc - z.cwiseProduct(ds)).cwiseQuotient(s);
-    };
-    Vector dyA, dsA, dzA;
-    step(-s.cwiseProduct(z), dyA, dsA, dzA);  // affine scaling (predictor)
-    const double aP = maxStep(s, dsA), aD = maxStep(z, dzA);
-    const double muAff = (s + aP * dsA).dot(z + aD * dzA) / m;
-    const double sigma = std::pow(muAff / mu, 3);
-    Vector dy, ds, dz;
-    step(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu), dy, ds, dz);
-    const double tau = std::max(0.9, 1.0 - mu);
-    const double ap = std::min(1.0, tau * maxStep(s, ds)), ad = std::min(1.0, tau * maxStep(z, dz));
-    y += ap * dy;
-    s += ap * ds;
-    z += ad * dz;
-    if (!y.allFinite()) {
-      r.status = QpStatus::NumericalFailure;
-      r.message = "the interior-point iteration diverged";
-      break;
-    }
-  }
-  r.iterations = r.iterations + 1;
+  r.status = st.status;
+  r.message = st.message;
+  r.iterations = st.iterations;
+  r.duals = st.z;
   r.x = T * y + sub.x0;
   done(r);
   return r;

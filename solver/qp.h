@@ -34,9 +34,9 @@ struct QuadraticProblem {
 };
 
 struct QpOptions {
-  double tolerance = 1e-10;         // relative residual / complementarity target of the IPM
-  int maxIterations = 200;          // interior-point iterations
-  double pivotTolerance = 1e-12;    // elimination: coefficients below this times the row max are zero
+  double tolerance = 1e-10;       // relative residual / complementarity target of the IPM
+  int maxIterations = 200;        // interior-point iterations
+  double pivotTolerance = 1e-12;  // elimination: coefficients below this times the row max are zero
   // Interior point with few inequalities: M = H + C^T W C is inverted by the Woodbury identity
   // on the one factorization of H (dense H^-1 C^T, variables x rows); above this size the
   // sparse M is factorized at every iteration instead.
@@ -53,6 +53,9 @@ struct QpResult {
   int iterations = 0;               // interior-point iterations (0 without inequalities)
   double maxEqualityViolation = 0;  // max |E x - e|
   double minInequalitySlack = 0;    // min (G x - g), +inf without inequalities
+  // Last multipliers of the inequalities. When `Infeasible`, the rows with the largest ones
+  // are the certificate: the constraints that cannot hold together.
+  Vector duals;
   std::string message;
 };
 
@@ -65,10 +68,7 @@ class QpSession {
   explicit QpSession(const QuadraticProblem& equalityPart, const QpOptions& options = {});
   ~QpSession();
   QpResult solve(const std::vector<LinearRow>& inequalities) const;
-  // Whether `inequalities` can hold together with the equalities. The rows reach only the
-  // free variables of their terms (x = T y + x0) and every other free variable is
-  // unconstrained, so a QP over those few variables decides: microseconds for the rows of
-  // one triangle instead of a solve over the whole mesh.
+  // Whether `inequalities` can hold together with the equalities (solver::feasibleWithEqualities).
   bool feasibleWithEqualities(const std::vector<LinearRow>& inequalities) const;
 
  private:
