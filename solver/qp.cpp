@@ -124,37 +124,6 @@ bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const
   return solver::feasibleWithEqualities(m.sub, m.Trows, rows, m.opt);
 }
 
-bool feasibleWithEqualities(const AffineSubstitution& sub,
-                            const Eigen::SparseMatrix<double, Eigen::RowMajor>& Trows,
-                            const std::vector<LinearRow>& rows, const QpOptions& opt) {
-  if (!sub.consistent) return false;
-  std::vector<Index> local(sub.numFree(), kInvalid);
-  Index k = 0;
-  QuadraticProblem q;
-  for (const LinearRow& row : rows) {
-    LinearRow r;
-    r.rhs = row.rhs;
-    for (auto [v, a] : row.terms) {
-      r.rhs -= a * sub.x0[v];
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Trows, v); it; ++it) {
-        Index& l = local[it.col()];
-        if (l == kInvalid) l = k++;
-        r.terms.emplace_back(l, a * it.value());
-      }
-    }
-    q.inequalities.push_back(std::move(r));
-  }
-  if (k == 0) {
-    for (const LinearRow& r : q.inequalities)
-      if (r.rhs > 1e-12 * std::max(1.0, std::fabs(r.rhs))) return false;
-    return true;
-  }
-  q.Q.resize(k, k);
-  q.Q.setIdentity();
-  q.c = Vector::Zero(k);
-  return solveQp(q, opt).status == QpStatus::Optimal;
-}
-
 QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
   QpResult r = solve(inequalities, true);
   if (r.status == QpStatus::NumericalFailure && !inequalities.empty())
@@ -215,7 +184,7 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
     // a growing diagonal shift only damps the step (the residuals decide convergence).
     Eigen::MatrixXd D = K;
     D.diagonal() += s.cwiseQuotient(z);
-    Eigen::LDLT<Eigen::MatrixXd> small(D);
+    Eigen::LLT<Eigen::MatrixXd> small(D);  // blocked: several times faster than LDLT at k ~ 1000
     for (double shift = 1e-14 * diagMax; small.info() != Eigen::Success && shift <= 1e-4 * diagMax;
          shift *= 100) {
       Eigen::MatrixXd Ds = D;
@@ -400,6 +369,47 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   r.x = T * y + sub.x0;
   done(r);
   return r;
+}
+
+bool feasibleWithEqualities(const AffineSubstitution& sub,
+                            const Eigen::SparseMatrix<double, Eigen::RowMajor>& Trows,
+                            const std::vector<LinearRow>& rows, const QpOptions& opt) {
+  if (!sub.consistent) return false;
+  std::vector<Index> local(sub.numFree(), kInvalid);
+  Index k = 0;
+  QuadraticProblem q;  // its inequalities only, over the k local variables
+  for (const LinearRow& row : rows) {
+    LinearRow r;
+    r.rhs = row.rhs;
+    for (auto [v, a] : row.terms) {
+      r.rhs -= a * sub.x0[v];
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(Trows, v); it; ++it) {
+        Index& l = local[it.col()];
+        if (l == kInvalid) l = k++;
+        r.terms.emplace_back(l, a * it.value());
+      }
+    }
+    q.inequalities.push_back(std::move(r));
+  }
+  if (k == 0) {
+    for (const LinearRow& r : q.inequalities)
+      if (r.rhs > 1e-12 * std::max(1.0, std::fabs(r.rhs))) return false;
+    return true;
+  }
+  // min 1/2 |y|^2 subject to the rows: H = I, so Z = A^T and K = A A^T, dense and tiny (no
+  // sparse factorization for a handful of variables).
+  const Index m = static_cast<Index>(q.inequalities.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, k);
+  Vector b(m);
+  for (Index i = 0; i < m; ++i) {
+    for (auto [l, a] : q.inequalities[i].terms) A(i, l) += a;
+    b[i] = q.inequalities[i].rhs;
+  }
+  Vector a;
+  IpmState st;
+  interiorPointInSpan(A * A.transpose(), b, A.transpose().sparseView(), opt, 1.0,
+                      1.0 + b.lpNorm<Eigen::Infinity>(), a, st);
+  return st.status == QpStatus::Optimal;
 }
 
 }  // namespace rmiq::solver
