@@ -54,8 +54,8 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
     c.x[k] = std::round(c.x[k]);  // exact (already within round-off)
   // Wedge values of cones follow exactly from the fixes through the elimination; the check
   // below decides validity on the corner coordinates actually written.
-  const param::FlipCount flips = param::countFlips(g.cornerUV(c.x));
-  c.valid = flips.faces.empty();
+  const std::vector<Vec2> uv = g.cornerUV(c.x);
+  c.valid = param::countFlips(uv).faces.empty() && g.keepsVertexAngles(uv);
   c.objective = g.energy(c.x);
   return c;
 }

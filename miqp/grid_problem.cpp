@@ -55,6 +55,34 @@ std::vector<Vec2> GridProblem::cornerUV(const solver::Vector& x) const {
   return uv;
 }
 
+namespace {
+
+constexpr double kQuarterTurn = 1.57079632679489661923;
+
+// Angle sums per vertex in quarter turns (corners of face f are 3f, 3f+1, 3f+2).
+std::vector<double> angleSums(const std::vector<Vec2>& uv, const std::vector<Index>& cornerWedge,
+                              const std::vector<Index>& wedgeVertex, Index numVertices) {
+  std::vector<double> sum(numVertices, 0.0);
+  for (size_t c = 0; c < uv.size(); ++c) {
+    const size_t f = c / 3, i = c % 3;
+    const Vec2 e1 = uv[3 * f + (i + 1) % 3] - uv[c], e2 = uv[3 * f + (i + 2) % 3] - uv[c];
+    sum[wedgeVertex[cornerWedge[c]]] += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
+  }
+  return sum;
+}
+
+}  // namespace
+
+bool GridProblem::keepsVertexAngles(const std::vector<Vec2>& uv) const {
+  const std::vector<double> sum =
+      angleSums(uv, cornerWedge, wedgeVertex, static_cast<Index>(interiorQuarterTurns.size()));
+  for (size_t v = 0; v < sum.size(); ++v)
+    if (interiorQuarterTurns[v] >= 0 &&
+        std::lround(sum[v] / kQuarterTurn) != interiorQuarterTurns[v])
+      return false;
+  return true;
+}
+
 double GridProblem::energy(const solver::Vector& x) const {
   return solver::objective(qp, x) + energyConstant;
 }
@@ -454,6 +482,17 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   }
 
   assembleFaceTerms(g, opt.alpha, opt.orientation, opt.e3);
+  {
+    const std::vector<double> sum = angleSums(g.domainUV, g.cornerWedge, g.wedgeVertex, V);
+    g.interiorQuarterTurns.assign(V, -1);
+    std::vector<char> boundary(V, 0);
+    for (Index h = 0; h < H; ++h)
+      if (opp[h] == kInvalid)
+        boundary[faces[h / 3][h % 3]] = boundary[vertexAtCorner(cornerTo(h))] = 1;
+    for (Index v = 0; v < V; ++v)
+      if (!boundary[v])
+        g.interiorQuarterTurns[v] = static_cast<int>(std::lround(sum[v] / kQuarterTurn));
+  }
   return g;
 }
 

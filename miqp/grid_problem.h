@@ -71,6 +71,14 @@ struct GridProblem {
   double energyConstant = 0;      // E4 = 1/2 x'Qx + c'x + energyConstant
   Index cutEdges = 0, virtualSplits = 0, featureEdges = 0;
 
+  // Per vertex of M_-: the angle sum of M_- in quarter turns (4 at a regular interior vertex),
+  // -1 on the boundary. A map without flipped triangles can still wind around a vertex twice
+  // (angle sum 4 pi: a branch point the orientation constraints do not see); an integer map is
+  // only valid if every interior vertex keeps the angle sum of the domain.
+  std::vector<int> interiorQuarterTurns;
+  // Whether the corner positions keep interiorQuarterTurns (cornerUV without flipped triangles).
+  bool keepsVertexAngles(const std::vector<Vec2>& cornerUV) const;
+
   // The transition of halfedge h under solution x.
   decimate::Rigid transition(Index h, const solver::Vector& x) const;
   // The corner positions of a solution x (each face in its consistent chart).

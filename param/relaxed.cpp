@@ -2,6 +2,7 @@
 #include "param/relaxed.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "mesh/error.h"
@@ -136,10 +137,32 @@ FlipCount countFlips(const std::vector<Vec2>& uv) {
   return c;
 }
 
+std::vector<Index> wrongWindingFaces(const TriMesh& mesh, const Connectivity& conn,
+                                     const field::Singularities& sing, const std::vector<Vec2>& uv,
+                                     Index& vertices) {
+  std::vector<double> sum(mesh.numVertices(), 0.0);
+  for (size_t c = 0; c < uv.size(); ++c) {
+    const size_t f = c / 3, i = c % 3;
+    const Vec2 e1 = uv[3 * f + (i + 1) % 3] - uv[c], e2 = uv[3 * f + (i + 2) % 3] - uv[c];
+    sum[mesh.faces[f][i]] += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
+  }
+  std::vector<Index> faces;
+  vertices = 0;
+  for (Index v = 0; v < mesh.numVertices(); ++v) {
+    if (conn.vertexHalfedge(v) == kInvalid || conn.isBoundaryVertex(v)) continue;
+    if (std::lround(sum[v] / 1.57079632679489661923) == 4 - sing.quarters[v]) continue;
+    ++vertices;
+    conn.forEachOutgoing(v, [&](Index h) { faces.push_back(Connectivity::face(h)); });
+  }
+  return faces;
+}
+
 namespace {
 
-// The lazy loop of Sec. 3.4: solve, add the violated constraints of flipped triangles, repeat.
-void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout,
+// The lazy loop of Sec. 3.4: solve, add the violated constraints of flipped triangles, repeat;
+// then all constraints of the triangles around vertices with a wrong winding, repeat.
+void lazyOrientation(const TriMesh& mesh, const Connectivity& conn,
+                     const field::Singularities& sing, const field::ChartLayout& layout,
                      const RelaxedOptions& options, const solver::QpSession& session, RelaxedMap& r,
                      std::vector<char>& faceDone) {
   const ParamProblem& p = r.problem;
@@ -177,16 +200,27 @@ void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout,
   if (options.orientationConstraints && !options.lazy)
     for (Index f = 0; f < nf; ++f) addFace(f, false);
   bool ok = solve();
-  r.flips = countFlips(cornerUVs(layout, p.vars, r.x));
+  std::vector<Index> winding;
+  auto inspect = [&] {
+    const std::vector<Vec2> uv = cornerUVs(layout, p.vars, r.x);
+    r.flips = countFlips(uv);
+    winding.clear();
+    r.wrongWindingVertices = 0;
+    if (r.flips.faces.empty())
+      winding = wrongWindingFaces(mesh, conn, sing, uv, r.wrongWindingVertices);
+  };
+  inspect();
   if (r.flippedUnconstrained < 0) r.flippedUnconstrained = r.flips.flipped + r.flips.degenerate;
   if (!options.orientationConstraints || !options.lazy) return;
-  while (ok && !r.flips.faces.empty()) {
+  while (ok && (!r.flips.faces.empty() || !winding.empty())) {
     ++r.lazyRounds;
     const bool last = r.lazyRounds > options.maxLazyRounds;
     bool added = false;
     if (last) {
       for (Index f = 0; f < nf; ++f)
         if (!faceDone[f]) added |= addFace(f, false);
+    } else if (!winding.empty()) {
+      for (Index f : winding) added |= addFace(f, false);
     } else {
       for (Index f : r.flips.faces) added |= addFace(f, true);
       if (!added)  // every constraint of the flipped faces is already >= 0.5: add them all
@@ -194,7 +228,7 @@ void lazyOrientation(const TriMesh& mesh, const field::ChartLayout& layout,
     }
     if (!added) break;
     ok = solve();
-    r.flips = countFlips(cornerUVs(layout, p.vars, r.x));
+    inspect();
     if (last) break;
   }
 }
@@ -230,7 +264,7 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
     r.lazyRounds = 0;
     const solver::QpSession session(p.qp, options.qp);  // elimination and Hessian once
     std::vector<char> faceDone(nf, 0);
-    lazyOrientation(mesh, layout, options, session, r, faceDone);
+    lazyOrientation(mesh, conn, sing, layout, options, session, r, faceDone);
     if (r.status != solver::QpStatus::Infeasible || p.vars.featureLines.empty() || attempt >= 5)
       break;
     if (attempt >= 3) {

@@ -50,6 +50,15 @@ struct FlipCount {
 };
 FlipCount countFlips(const std::vector<Vec2>& cornerUV);
 
+// The faces around interior vertices whose angle sum in the map (corner UVs) is not the one of
+// the field's index (4 - quarters quarter turns); `vertices` counts those vertices. A map
+// without flipped triangles can still wind twice around a vertex (angle sum 4 pi: a branch
+// point, an extra cone of index -1 balanced by another cone's changed winding), which the
+// lazy loop, looking at flips only, would not see; such a map has no valid integer rounding.
+std::vector<Index> wrongWindingFaces(const TriMesh& mesh, const Connectivity& conn,
+                                     const field::Singularities& singularities,
+                                     const std::vector<Vec2>& cornerUV, Index& vertices);
+
 struct RelaxedMap {
   ParamProblem problem;
   solver::Vector x;
@@ -63,8 +72,10 @@ struct RelaxedMap {
   Index flippedUnconstrained = -1;  // flipped + degenerate before any constraint
   Index releasedFaces = 0;          // triangles whose feature lines were released
   std::string featuresReleased =
-      "none";         // "sharp" / "all": feature lines given up to stay feasible
-  FlipCount flips;    // of the result
+      "none";       // "sharp" / "all": feature lines given up to stay feasible
+  FlipCount flips;  // of the result
+  Index wrongWindingVertices =
+      0;              // of the result: interior vertices whose angle sum is not the field's
   double energy = 0;  // E2 of the result
   solver::QpStatus status = solver::QpStatus::Optimal;
   std::string message;

@@ -19,7 +19,6 @@ using dtest::Front;
 using dtest::front;
 using dtest::relax;
 
-
 TriMesh flatSquare(int n) {
   TriMesh m;
   for (int j = 0; j <= n; ++j)
@@ -33,7 +32,9 @@ TriMesh flatSquare(int n) {
   return m;
 }
 
-double angleBetween(const Vec2& a, const Vec2& b) { return std::acos(a.normalized().dot(b.normalized())); }
+double angleBetween(const Vec2& a, const Vec2& b) {
+  return std::acos(a.normalized().dot(b.normalized()));
+}
 
 }  // namespace
 
@@ -154,7 +155,8 @@ TEST(Param, PerVertexSizingDrivesTheScale) {
   const Front f = front(flatSquare(6));
   param::RelaxedOptions o;
   o.sizing.vertexSizing.assign(f.mesh.numVertices(), 0.5);  // h = 1/2 everywhere: a 2 x 2 square
-  const param::RelaxedMap r = param::computeRelaxedMap(f.mesh, f.conn, f.features, f.cross, f.sing, f.layout, o);
+  const param::RelaxedMap r =
+      param::computeRelaxedMap(f.mesh, f.conn, f.features, f.cross, f.sing, f.layout, o);
   ASSERT_EQ(r.status, solver::QpStatus::Optimal);
   for (Index t = 0; t < f.mesh.numFaces(); ++t) {
     const Eigen::Matrix2d J = param::faceJacobian(r.problem.energy, t, r.map.uv);
@@ -163,10 +165,44 @@ TEST(Param, PerVertexSizingDrivesTheScale) {
   // Finer on one side: the map stretches there (larger Jacobian), and nothing flips.
   for (Index v = 0; v < f.mesh.numVertices(); ++v)
     o.sizing.vertexSizing[v] = f.mesh.positions[v].x() < 0.5 ? 0.25 : 0.5;
-  const param::RelaxedMap g = param::computeRelaxedMap(f.mesh, f.conn, f.features, f.cross, f.sing, f.layout, o);
+  const param::RelaxedMap g =
+      param::computeRelaxedMap(f.mesh, f.conn, f.features, f.cross, f.sing, f.layout, o);
   ASSERT_EQ(g.status, solver::QpStatus::Optimal);
   EXPECT_EQ(g.flips.flipped + g.flips.degenerate, 0);
   const Eigen::Matrix2d left = param::faceJacobian(g.problem.energy, 0, g.map.uv);
   const Eigen::Matrix2d right = param::faceJacobian(g.problem.energy, 11, g.map.uv);
   EXPECT_GT(left.trace(), right.trace());
+}
+
+// A fan of six triangles around one interior vertex whose corner UVs each open 120 degrees at
+// the centre: no triangle is flipped, but the map winds twice around the vertex (angle sum
+// 4 pi). The field says the vertex is regular, so its six faces are reported; the flat fan
+// (60 degrees each) is not.
+TEST(Param, DoubleWindingAroundAVertexIsFound) {
+  TriMesh fan;
+  fan.positions.emplace_back(0, 0, 0);
+  for (int i = 0; i < 6; ++i)
+    fan.positions.emplace_back(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0);
+  for (int i = 0; i < 6; ++i) fan.faces.push_back({0, Index(1 + i), Index(1 + (i + 1) % 6)});
+  const Connectivity conn(fan);
+  field::Singularities sing;
+  sing.quarters.assign(7, 0);
+  auto cornerUVs = [&](double step) {
+    std::vector<Vec2> uv;
+    for (int i = 0; i < 6; ++i) {
+      uv.emplace_back(0, 0);
+      uv.emplace_back(std::cos(i * step), std::sin(i * step));
+      uv.emplace_back(std::cos((i + 1) * step), std::sin((i + 1) * step));
+    }
+    return uv;
+  };
+  const std::vector<Vec2> wound = cornerUVs(2 * M_PI / 3), flat = cornerUVs(M_PI / 3);
+  ASSERT_TRUE(param::countFlips(wound).faces.empty());
+  Index vertices = -1;
+  EXPECT_EQ(param::wrongWindingFaces(fan, conn, sing, wound, vertices).size(), 6u);
+  EXPECT_EQ(vertices, 1);
+  EXPECT_TRUE(param::wrongWindingFaces(fan, conn, sing, flat, vertices).empty());
+  EXPECT_EQ(vertices, 0);
+  sing.quarters[0] = -4;  // a cone of index -1 (valence 8) is wound twice by definition
+  EXPECT_TRUE(param::wrongWindingFaces(fan, conn, sing, wound, vertices).empty());
 }
