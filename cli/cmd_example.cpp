@@ -11,7 +11,7 @@ namespace rmiq::cli {
 
 Runner addExampleCommand(CLI::App& app) {
   struct Args {
-    std::string name, output;
+    std::string name, output, sphereOut;
     std::uint64_t seed = 1;
     bool list = false, quiet = false;
   };
@@ -22,6 +22,9 @@ Runner addExampleCommand(CLI::App& app) {
   sub->add_option("name", args->name, "Example name");
   sub->add_option("-o,--output", args->output, "Output file (.obj or .off)");
   sub->add_option("--seed", args->seed, "Seed of random-sphere")->capture_default_str();
+  sub->add_option("--sphere-out", args->sphereOut,
+                  "random-sphere: also write the sphere it was made from (same connectivity, for "
+                  "`rmiq remesh --inspect-on`)");
   sub->add_flag("--list", args->list, "List the example names");
   sub->add_flag("-q,--quiet", args->quiet, "No message on stderr");
   return [args, names] {
@@ -30,10 +33,19 @@ Runner addExampleCommand(CLI::App& app) {
       return args->list ? 0 : 1;
     }
     if (args->output.empty()) throw rmiq::Error(ErrorCode::Usage, "example: -o FILE is required");
+    if (!args->sphereOut.empty() && args->name != "random-sphere")
+      throw rmiq::Error(ErrorCode::Usage, "example: --sphere-out is only for random-sphere");
     const TriMesh m = examples::byName(args->name, args->seed);
     writeTriMesh(args->output, m);
-    if (!args->quiet) std::fprintf(stderr, "[rmiq] wrote %s: %s, %d vertices, %d triangles\n", args->output.c_str(),
-                 args->name.c_str(), m.numVertices(), m.numFaces());
+    if (!args->quiet)
+      std::fprintf(stderr, "[rmiq] wrote %s: %s, %d vertices, %d triangles\n", args->output.c_str(),
+                   args->name.c_str(), m.numVertices(), m.numFaces());
+    if (!args->sphereOut.empty()) {
+      writeTriMesh(args->sphereOut, examples::randomSphereBase());
+      if (!args->quiet)
+        std::fprintf(stderr, "[rmiq] wrote %s: the sphere of random-sphere (same connectivity)\n",
+                     args->sphereOut.c_str());
+    }
     return 0;
   };
 }

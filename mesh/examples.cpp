@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-#include "mesh/random.h"
 #include "mesh/examples.h"
+#include "mesh/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -74,8 +74,10 @@ TriMesh voxelSurface(const std::vector<std::array<int, 3>>& cells, int n) {
 void taubinSmooth(TriMesh& m, int iterations) {
   std::vector<std::vector<Index>> nb(m.numVertices());
   for (const auto& f : m.faces)
-    for (int i = 0; i < 3; ++i) nb[f[i]].push_back(f[(i + 1) % 3]), nb[f[(i + 1) % 3]].push_back(f[i]);
-  for (auto& l : nb) std::sort(l.begin(), l.end()), l.erase(std::unique(l.begin(), l.end()), l.end());
+    for (int i = 0; i < 3; ++i)
+      nb[f[i]].push_back(f[(i + 1) % 3]), nb[f[(i + 1) % 3]].push_back(f[i]);
+  for (auto& l : nb)
+    std::sort(l.begin(), l.end()), l.erase(std::unique(l.begin(), l.end()), l.end());
   std::vector<Vec3> next(m.positions.size());
   for (int it = 0; it < 2 * iterations; ++it) {
     const double w = it % 2 ? -0.53 : 0.5;
@@ -89,7 +91,6 @@ void taubinSmooth(TriMesh& m, int iterations) {
   }
 }
 
-
 // A UV sphere: `rings` latitude rings of `segments` vertices plus two poles.
 TriMesh uvSphere(int rings, int segments) {
   TriMesh m;
@@ -98,7 +99,8 @@ TriMesh uvSphere(int rings, int segments) {
     const double th = kPi * r / (rings + 1);
     for (int s = 0; s < segments; ++s) {
       const double ph = 2 * kPi * s / segments;
-      m.positions.emplace_back(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+      m.positions.emplace_back(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                               std::cos(th));
     }
   }
   m.positions.emplace_back(0, 0, -1);
@@ -119,11 +121,11 @@ TriMesh uvSphere(int rings, int segments) {
 TriMesh sphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   TriMesh m;
-  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+  m.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<Index, Index>, Index> mid;
     auto midpoint = [&](Index a, Index b) {
@@ -149,7 +151,8 @@ TriMesh sphere(int subdivisions) {
 TriMesh torus(int nu, int nv, double R, double r) {
   return gridSurface(nu, nv, true, true, [&](double u, double v) {
     const double a = 2 * kPi * u, b = 2 * kPi * v;
-    return Vec3((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b));
+    return Vec3((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a),
+                r * std::sin(b));
   });
 }
 
@@ -206,15 +209,21 @@ TriMesh cylinder(int nu, int nv) {
   });
 }
 
+// 254 vertices, as in the paper
+TriMesh randomSphereBase() {
+  return uvSphere(14, 18);
+}
+
 TriMesh randomSphere(std::uint64_t seed) {
-  TriMesh m = uvSphere(14, 18);  // 254 vertices, as in the paper
+  TriMesh m = randomSphereBase();
   SplitMix64 rng{seed};
   for (Vec3& p : m.positions) p = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
   return m;
 }
 
 std::vector<std::string> names() {
-  return {"sphere", "torus", "genus3", "cube", "disk", "cylinder", "random-sphere"};
+  return {"sphere", "torus",    "genus3",        "cube",
+          "disk",   "cylinder", "random-sphere", "random-sphere-base"};
 }
 
 TriMesh byName(const std::string& name, std::uint64_t seed) {
@@ -225,6 +234,7 @@ TriMesh byName(const std::string& name, std::uint64_t seed) {
   if (name == "disk") return disk();
   if (name == "cylinder") return cylinder();
   if (name == "random-sphere") return randomSphere(seed);
+  if (name == "random-sphere-base") return randomSphereBase();
   std::string all;
   for (const auto& n : names()) all += (all.empty() ? "" : ", ") + n;
   throw Error(ErrorCode::Usage, "unknown example '" + name + "' (have: " + all + ")");

@@ -10,16 +10,21 @@
 
 namespace rmiq::examples {
 
-TriMesh sphere(int subdivisions = 3);                       // icosphere, chi = 2
+TriMesh sphere(int subdivisions = 3);                                     // icosphere, chi = 2
 TriMesh torus(int nu = 48, int nv = 24, double R = 1.0, double r = 0.4);  // chi = 0
 // A smoothed plate with `holes` holes (genus = holes), chi = 2 - 2*holes.
 TriMesh genus(int holes = 3, int subdivisions = 4);
-TriMesh cube(int subdivisions = 8);                         // sharp 90 degree edges, chi = 2
-TriMesh disk(int rings = 12);                               // flat unit disk, chi = 1, one boundary loop
-TriMesh cylinder(int nu = 32, int nv = 16);                 // open tube, chi = 0, two boundary loops
+TriMesh cube(int subdivisions = 8);          // sharp 90 degree edges, chi = 2
+TriMesh disk(int rings = 12);                // flat unit disk, chi = 1, one boundary loop
+TriMesh cylinder(int nu = 32, int nv = 16);  // open tube, chi = 0, two boundary loops
 // Paper Fig. 7: the connectivity of a 254-vertex sphere with every vertex placed uniformly at
 // random in the unit cube. Deterministic for a seed on every platform.
 TriMesh randomSphere(std::uint64_t seed = 1);
+// The sphere randomSphere moves the vertices of: the UV sphere with 14 rings of 18 vertices and
+// two poles (unit radius), the same vertex and face order for every seed. The paper maps the
+// quad mesh of a random sphere back onto it to inspect the result
+// (RemeshOptions::inspectionSurface).
+TriMesh randomSphereBase();
 
 std::vector<std::string> names();  // "sphere", "torus", ...
 // By name with default parameters; throws Error(Usage) for an unknown name.
