@@ -19,7 +19,24 @@
 // (Poincare-Hopf with boundary; the delta terms cancel edge by edge and the phi terms cancel
 // along every boundary edge), also for fields that are not boundary aligned.
 // Cones are the vertices with q != 0. Interior q >= 4 (index >= 1, valence <= 0) and boundary
-// q >= 2 (no quad at the vertex) cannot be meshed: Error(Unsupported).
+// q >= 2 (no quad at the vertex) cannot be meshed.
+//
+// Splitting such cones (SingularityOptions::splitCones, on by default). Lowering the integer
+// matching of a halfedge b -> v by one quarter (delta -= pi/2, the opposite halfedge's
+// delta += pi/2) moves one quarter of index from v to b: q_v - 1, q_b + 1, and the sum stays
+// 4 chi. While a vertex has valence <= 0 (interior: below minValence), one quarter at a time
+// goes to the best neighbour across a non-feature interior edge: one that can take it
+// (valence >= minValence, on the boundary >= 1, after), preferring
+// no feature vertex, then the lowest q (a negative cone cancels), then the edge whose field
+// turns the least after the change; if no neighbour can take it, the quarter travels along the
+// shortest path of such edges to the nearest vertex that can (every vertex in between gets
+// +1 and -1). The field angles of the faces around the changed edges (SingularityOptions::
+// smoothRings face rings, without faces at feature or boundary edges and hard-constrained
+// ones) are then re-smoothed with the matchings fixed: least squares of the edge rotations
+// delta (weights 3|e|^2 / (A_i + A_j) as in the field), a sparse solve. Changing angles with
+// the matchings fixed cannot change any index. Singularities::angle is the field the returned
+// matchings belong to. With splitCones off (or where no path exists), a valence <= 0 cone is
+// refused with Error(Unsupported) when refuseNonPositiveValence is set.
 //
 // Feature sectors. Feature edges cut the ring of a vertex into sectors; each gets its quad
 // count k_s by the boundary formula. A feature vertex whose sectors are not all k_s = 2
@@ -39,32 +56,47 @@
 namespace rmiq::field {
 
 struct SingularityOptions {
-  bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones
+  bool splitCones = true;  // move quarters of valence <= 0 cones to neighbours (see above)
+  // Split interior cones of valence below this too (>= 1). The paper's condition is 1; a
+  // valence-1 cone (index 3/4) is a vertex of one quad whose two edges there coincide, a quad
+  // with a repeated corner that extraction cannot close and the quad check calls degenerate,
+  // so remesh asks for 2. Boundary vertices keep at least one quad.
+  int minValence = 1;
+  int smoothRings = 2;  // face rings around changed edges re-smoothed after splitting (0: none)
+  bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones left
 };
 
 struct Cone {
   Index vertex = kInvalid;
-  int quarters = 0;      // index * 4
-  int valence = 4;       // quads at the vertex in the future quad mesh (4 - q inside, 2 - q on the boundary)
+  int quarters = 0;  // index * 4
+  int valence =
+      4;  // quads at the vertex in the future quad mesh (4 - q inside, 2 - q on the boundary)
   bool boundary = false;
 };
 
 struct Singularities {
-  std::vector<std::int8_t> matching;  // per halfedge r in {0,1,2,3}; -1 on boundary halfedges
-  std::vector<int> quarters;          // per vertex: index * 4 (interior and boundary, see above)
-  std::vector<Cone> cones;            // q != 0, ascending vertex
-  std::vector<Index> featureVertices; // ascending: feature-graph vertices plus field corners
-  std::vector<Index> fieldCorners;    // ascending: feature vertices found by k_s != 2 only
+  std::vector<std::int8_t> matching;   // per halfedge r in {0,1,2,3}; -1 on boundary halfedges
+  std::vector<int> quarters;           // per vertex: index * 4 (interior and boundary, see above)
+  std::vector<Cone> cones;             // q != 0, ascending vertex
+  std::vector<Index> featureVertices;  // ascending: feature-graph vertices plus field corners
+  std::vector<Index> fieldCorners;     // ascending: feature vertices found by k_s != 2 only
   // ascending: vertices with a feature sector of k_s <= 0 (no quad fits between two feature
   // edges, e.g. a crease angle far below 45 degrees); valid, but the map cannot keep both
   // feature curves on iso-lines there.
   std::vector<Index> emptyFeatureSectors;
-  long quarterSum = 0;                // == 4 * chi (checked)
-  long eulerCharacteristic = 0;       // V - E + F of the mesh
+  // Per face: the cross field of these matchings: the input angles, re-smoothed around the
+  // split cones (equal to the input when splitCones == 0).
+  std::vector<double> angle;
+  Index splitCones = 0;     // vertices of valence < minValence (or <= 0) whose index was moved away
+  Index quarterMoves = 0;   // matchings changed by one quarter turn (edges; a path counts each)
+  Index smoothedFaces = 0;  // faces whose angle was re-smoothed
+  long quarterSum = 0;      // == 4 * chi (checked)
+  long eulerCharacteristic = 0;  // V - E + F of the mesh
 };
 
-Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
-                                       const CrossField& field, const SingularityOptions& options = {});
+Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
+                                       const FeatureGraph& features, const CrossField& field,
+                                       const SingularityOptions& options = {});
 
 // "1/4", "-1/2", "3/4", "-1", "5/4" for q quarters.
 std::string quarterFraction(int q);

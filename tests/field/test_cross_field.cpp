@@ -25,9 +25,12 @@ struct Named {
 };
 
 std::vector<Named> builtIns() {
-  return {{"sphere", examples::sphere(3), 2},   {"torus", examples::torus(), 0},
-          {"genus3", examples::genus(3), -4},   {"disk", examples::disk(), 1},
-          {"cube", examples::cube(), 2},        {"cylinder", examples::cylinder(), 0},
+  return {{"sphere", examples::sphere(3), 2},
+          {"torus", examples::torus(), 0},
+          {"genus3", examples::genus(3), -4},
+          {"disk", examples::disk(), 1},
+          {"cube", examples::cube(), 2},
+          {"cylinder", examples::cylinder(), 0},
           {"random-sphere", examples::randomSphere(1), 2}};
 }
 
@@ -150,14 +153,16 @@ TEST(CrossField, WrongUserFieldSizeIsRejected) {
   }
 }
 
-// A field with a +1 cone (valence 0) must be refused: a flat fan of 12 triangles around the
-// origin with the "radial" cross d = (cos phi, sin phi) turns by a full turn around the center
-// (30 degrees per edge, below the 45 degrees a matching can resolve): index 1.
-TEST(CrossField, IndexOneConeIsRefused) {
+// A field with a +1 cone (valence 0) must be refused when cones are not split: a flat fan of 12
+// triangles around the origin with the "radial" cross d = (cos phi, sin phi) turns by a full
+// turn around the center (30 degrees per edge, below the 45 degrees a matching can resolve):
+// index 1. Split (the default), one quarter goes to a boundary vertex of the fan.
+TEST(CrossField, IndexOneConeIsRefusedUnlessSplit) {
   TriMesh m;
   const int n = 12;
   m.positions.emplace_back(0, 0, 0);
-  for (int k = 0; k < n; ++k) m.positions.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
+  for (int k = 0; k < n; ++k)
+    m.positions.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
   for (int k = 0; k < n; ++k) m.faces.push_back({0, 1 + k, 1 + (k + 1) % n});
   std::vector<Vec3> dirs;
   for (const auto& t : m.faces) {
@@ -168,21 +173,31 @@ TEST(CrossField, IndexOneConeIsRefused) {
   const CrossField f = crossFieldFromDirections(m, dirs);
   const Connectivity conn(m);
   const FeatureGraph g = detectFeatures(m, conn);
+  SingularityOptions o;
+  o.splitCones = false;
   try {
-    computeMatchingsAndCones(m, conn, g, f);
+    computeMatchingsAndCones(m, conn, g, f, o);
     FAIL() << "expected Unsupported";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::Unsupported);
     EXPECT_NE(std::string(e.what()).find("index 1 "), std::string::npos) << e.what();
   }
-  SingularityOptions o;
   o.refuseNonPositiveValence = false;
   const Singularities s = computeMatchingsAndCones(m, conn, g, f, o);
   EXPECT_EQ(s.quarters[0], 4);
   EXPECT_EQ(s.quarterSum, 4);
+  EXPECT_EQ(s.splitCones, 0);
+
+  const Singularities split = computeMatchingsAndCones(m, conn, g, f);
+  EXPECT_EQ(split.splitCones, 1);
+  EXPECT_EQ(split.quarterMoves, 1);
+  EXPECT_EQ(split.quarters[0], 3);  // valence 1
+  EXPECT_EQ(split.quarterSum, 4);   // chi = 1
+  for (const Cone& c : split.cones) EXPECT_GE(c.valence, 1) << "vertex " << c.vertex;
 }
 
-// Paper Fig. 7: random positions, random field. Many cones of valence 1..9, and a consistent layout.
+// Paper Fig. 7: random positions, random field. Many cones of valence 1..9, and a consistent
+// layout.
 TEST(CrossField, RandomSphereRandomFieldGivesManyConesAndAConsistentLayout) {
   const TriMesh m = examples::randomSphere(1);
   std::mt19937_64 rng(1);
@@ -267,7 +282,8 @@ TEST(CrossField, SimplicialFallbackAgreesWithDefaultSolver) {
     worst = std::max(worst, std::abs(wrapAngle(x)));
   }
   EXPECT_LT(worst, 1e-6);
-  EXPECT_EQ(computeMatchingsAndCones(m, conn, g, a).matching, computeMatchingsAndCones(m, conn, g, b).matching);
+  EXPECT_EQ(computeMatchingsAndCones(m, conn, g, a).matching,
+            computeMatchingsAndCones(m, conn, g, b).matching);
 }
 
 // Unconstrained smoothest field on a curved closed surface (no features, no boundary).
@@ -285,7 +301,8 @@ TEST(CrossField, UnconstrainedTorusFieldIsSmooth) {
   // the cones come in +-1/4 pairs; more iterations do not change them.
   CrossFieldOptions more;
   more.maxInverseIterations = 300;
-  const Singularities s2 = computeMatchingsAndCones(m, conn, g, computeCrossField(m, conn, g, more));
+  const Singularities s2 =
+      computeMatchingsAndCones(m, conn, g, computeCrossField(m, conn, g, more));
   EXPECT_EQ(s2.quarters, s.quarters);
   int pos = 0, neg = 0;
   for (const Cone& c : s.cones) (c.quarters > 0 ? pos : neg) += std::abs(c.quarters);
