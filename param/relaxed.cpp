@@ -120,7 +120,16 @@ ParamProblem buildParamProblem(const TriMesh& mesh, const Connectivity& conn,
   p.energy = assembleEnergy(mesh, layout, p.vars, p.faceEdgeLength, options.energy);
   p.qp.Q = p.energy.Q;
   p.qp.c = p.energy.c;
+  auto sharpLines = [&] {
+    return std::count(p.vars.featureLineOnBoundary.begin(), p.vars.featureLineOnBoundary.end(), 0);
+  };
+  const auto sharpBefore = sharpLines();
   dropInfeasibleFeatureLines(mesh, layout, p.faceEdgeLength, options, p.vars);
+  if (sharpBefore > 0 && static_cast<double>(sharpBefore - sharpLines()) >
+                             options.maxSharpConflictFraction * static_cast<double>(sharpBefore)) {
+    releaseFeatureLines(p.vars, [&](size_t i) { return !p.vars.featureLineOnBoundary[i]; });
+    p.sharpLinesReleased = true;
+  }
   for (const auto* rows : {&p.vars.transitions, &p.vars.featureLines, &p.vars.anchors})
     p.qp.equalities.insert(p.qp.equalities.end(), rows->begin(), rows->end());
   return p;
@@ -252,6 +261,7 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
   RelaxedMap r;
   r.problem = buildParamProblem(mesh, conn, features, field, sing, layout, options);
   ParamProblem& p = r.problem;
+  if (p.sharpLinesReleased) r.featuresReleased = "sharp";
   r.map.mesh = mesh;
   const Index nf = mesh.numFaces();
   // A triangle whose own orientation constraints cannot hold with the feature lines (an acute

@@ -26,6 +26,11 @@ struct RelaxedOptions {
   bool orientationConstraints = true;  // false: the plain seamless map (flips possible)
   bool lazy = true;                    // false: all constraints on every triangle from the start
   int maxLazyRounds = 40;              // then every triangle gets its constraints
+  // When more than this fraction of the sharp-feature lines make triangles impossible to orient
+  // (dropped before the solve), the detected sharp edges are taken for noise: their lines are
+  // all released and they only guide the field (measured at edge-rel 0.025: fandisk 1%, deckel
+  // 0%, Input_wheel 12% of all lines; scans and noisy models 27-50%). Boundaries stay.
+  double maxSharpConflictFraction = 0.2;
   OrientationOptions orientation;
   solver::QpOptions qp;
 };
@@ -36,6 +41,7 @@ struct ParamProblem {
   Energy energy;
   EnergyOptions energyOptions;
   solver::QuadraticProblem qp;         // equalities: transitions, feature lines, anchors
+  bool sharpLinesReleased = false;     // by maxSharpConflictFraction
   std::vector<double> faceEdgeLength;  // h_t per face, world units
 };
 
