@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `rmiq remesh IN -o out.obj`: the reliable remesher, stages 1-9 (remesh/remesh.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -61,6 +62,9 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"folded", q.foldedQuads},
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
+  j["split_cones"] = s.splitCones;
+  j["cone_quarter_moves"] = s.coneQuarterMoves;
+  j["on_inspection_surface"] = s.onInspectionSurface;
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
   j["energy"] = s.energy;
   j["refine_levels"] = s.refineLevels;
@@ -74,11 +78,28 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
   return j;
 }
 
+// The mesh of --inspect-on with the vertices of the prepared input: the file must hold the
+// input's faces (same vertex indices) with other positions.
+TriMesh inspectionSurface(const std::string& path, const std::string& inputPath,
+                          const PreparedMesh& input) {
+  const PreparedMesh p = prepareTriMesh(readMeshFile(path));
+  if (p.mesh.faces != input.mesh.faces || p.fileVertex != input.fileVertex)
+    throw Error(ErrorCode::Usage, "remesh: --inspect-on " + path + ": not the connectivity of " +
+                                      inputPath + " (" + std::to_string(p.summary.fileVertices) +
+                                      " vertices, " + std::to_string(p.summary.fileFaces) +
+                                      " faces against " +
+                                      std::to_string(input.summary.fileVertices) + ", " +
+                                      std::to_string(input.summary.fileFaces) +
+                                      ", or other faces); it must be the same mesh with other "
+                                      "vertex positions");
+  return p.mesh;
+}
+
 }  // namespace
 
 Runner addRemeshCommand(CLI::App& app) {
   struct Args {
-    std::string input, output, report, sizing, field, featureFile, writeMap, ablation;
+    std::string input, output, report, sizing, field, featureFile, writeMap, ablation, inspectOn;
     std::string energy = "auto";
     bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
          features = false, keepInvalid = false, keepFeatures = false, refine = false;
@@ -133,6 +154,10 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--ablation", args->ablation,
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));
+  sub->add_option("--inspect-on", args->inspectOn,
+                  "Place and check the quads on this mesh instead: same connectivity as the "
+                  "input, other positions (e.g. the sphere of `rmiq example random-sphere "
+                  "--sphere-out`; paper Fig. 7)");
   sub->add_option("--write-map", args->writeMap, "Write the integer-grid map M_int (OBJ with vt)");
   sub->add_flag("--refine", args->refine,
                 "Stage 7 (experimental): subdivide M_int and re-optimise with the integers fixed");
@@ -147,6 +172,13 @@ Runner addRemeshCommand(CLI::App& app) {
     remesh::RemeshOptions& o = args->options;
     const MeshFile file = log.run("read", [&] { return readMeshFile(args->input); });
     const PreparedMesh prepared = log.run("validate", [&] { return prepareTriMesh(file); });
+    TriMesh inspection;
+    if (!args->inspectOn.empty()) {
+      inspection = log.run("read-inspection", [&] {
+        return inspectionSurface(args->inspectOn, args->input, prepared);
+      });
+      o.inspectionSurface = &inspection;
+    }
     if (args->noFeatures) o.features.detectSharpEdges = false;
     o.sizing.edgeRel = args->layout ? 0.2 : args->edgeRel;
     if (args->layout && args->alpha == 0.5) args->alpha = 0.1;
@@ -188,6 +220,7 @@ Runner addRemeshCommand(CLI::App& app) {
     }
     nlohmann::json j = reportJson(r, prepared);
     j["file"] = args->input;
+    if (!args->inspectOn.empty()) j["inspection_surface"] = args->inspectOn;
     if (r.valid || args->keepInvalid) {
       if (!args->output.empty()) log.run("write", [&] { writePolyMesh(args->output, r.quads); });
       if (!args->writeMap.empty() && !r.integerMap.uv.empty())
@@ -208,6 +241,13 @@ Runner addRemeshCommand(CLI::App& app) {
       std::printf("  %d cones, M_- %d vertices, %d separators, B&B %d nodes, gap %.3g (%s)\n",
                   r.stats.cones, r.stats.decimatedVertices, r.stats.separators,
                   r.integer.stats.nodes, r.integer.gap, r.integer.stats.stop.c_str());
+      if (r.stats.onInspectionSurface)
+        std::printf("  quads placed and checked on %s (the map is of %s)\n",
+                    args->inspectOn.c_str(), args->input.c_str());
+      if (r.stats.splitCones)
+        std::printf("  %d cones of valence below %d split (%d matchings changed)\n",
+                    r.stats.splitCones, std::max(1, o.singularities.minValence),
+                    r.stats.coneQuarterMoves);
       if (r.stats.sharpFeaturesDropped)
         std::printf(
             "  sharp features dropped: with them the result did not verify or needed a grid "

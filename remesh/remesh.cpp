@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "remesh/remesh.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +63,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult out;
   RemeshStats& st = out.stats;
   Timer timer(st, opt);
+  // Stages 8-9 place and check the quads on this surface (the input or the inspection surface).
+  const TriMesh& surface = opt.inspectionSurface ? *opt.inspectionSurface : mesh;
+  st.onInspectionSurface = opt.inspectionSurface != nullptr;
   st.inputVertices = mesh.numVertices(), st.inputFaces = mesh.numFaces();
   const Connectivity conn(mesh);
 
@@ -69,12 +73,20 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   const field::FeatureGraph features = timer.run("features", [&] {
     return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
   });
-  const field::CrossField cross = timer.run("field", [&] {
+  field::CrossField cross = timer.run("field", [&] {
     return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
                                  : field::crossFieldFromDirections(mesh, opt.userField);
   });
-  const field::Singularities sing = timer.run(
-      "cones", [&] { return field::computeMatchingsAndCones(mesh, conn, features, cross); });
+  const field::Singularities sing = timer.run("cones", [&] {
+    return field::computeMatchingsAndCones(mesh, conn, features, cross, opt.singularities);
+  });
+  cross.angle = sing.angle;  // re-smoothed around split cones: the field of the matchings
+  st.splitCones = sing.splitCones, st.coneQuarterMoves = sing.quarterMoves;
+  if (opt.miqp.log && sing.splitCones)
+    opt.miqp.log("cones: " + std::to_string(sing.splitCones) + " cones of valence below " +
+                 std::to_string(std::max(1, opt.singularities.minValence)) + " split, " +
+                 std::to_string(sing.quarterMoves) + " matchings changed, " +
+                 std::to_string(sing.smoothedFaces) + " faces re-smoothed");
   const field::ChartLayout layout =
       timer.run("cut", [&] { return field::buildCutGraph(mesh, conn, features, sing, opt.cut); });
   const std::vector<std::string> problems = field::checkChartLayout(mesh, conn, sing, layout);
@@ -207,15 +219,27 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
           if (retry.ok) q = retry;
         }
         if (!q.ok) ++st.placementWalkFailures;
-        out.quads.positions[v] =
-            q.position;  // clamped into the last triangle of the walk when it failed
+        // (clamped into the last triangle of the walk when it failed)
+        if (opt.inspectionSurface) {
+          const auto& t = surface.faces[q.face];
+          out.quads.positions[v] = q.bary[0] * surface.positions[t[0]] +
+                                   q.bary[1] * surface.positions[t[1]] +
+                                   q.bary[2] * surface.positions[t[2]];
+        } else {
+          out.quads.positions[v] = q.position;
+        }
       }
       return 0;
     });
 
+    if (opt.inspectionSurface && opt.inspectionSmoothing > 0)
+      timer.run("smooth", [&] {
+        smoothOnSurface(out.quads, surface, opt.inspectionSmoothing);
+        return 0;
+      });
     if (opt.untangle) {
       const UntangleResult u =
-          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, mesh); });
+          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, surface); });
       st.foldedBeforeUntangling = u.foldedBefore;
       if (opt.miqp.log && u.foldedBefore)
         opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) +
@@ -228,7 +252,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
     out.quadCheck =
-        timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &mesh, qo); });
+        timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &surface, qo); });
     st.achievedEdgeLength = meanEdgeLength(out.quads);
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();
@@ -253,6 +277,13 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
 }  // namespace
 
 RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
+  if (const TriMesh* s = opt.inspectionSurface;
+      s && (s->positions.size() != mesh.positions.size() || s->faces != mesh.faces))
+    throw Error(ErrorCode::Mismatch,
+                "inspection surface: " + std::to_string(s->numVertices()) + " vertices, " +
+                    std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
+                    std::to_string(mesh.numVertices()) + " vertices, " +
+                    std::to_string(mesh.numFaces()) + " faces, the same face list)");
   std::string first;
   RemeshResult withFeatures;
   try {
@@ -268,8 +299,9 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     first =
         r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
   } catch (const Error& e) {
+    // Unsupported: a cone of valence <= 0 enclosed by sharp edges (field/singularities.h).
     if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
-        e.code() != ErrorCode::SolverFailure)
+        (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
       throw;
     first = e.what();
   }

@@ -18,6 +18,7 @@
 #include "field/cross_field.h"
 #include "field/cut_graph.h"
 #include "field/features.h"
+#include "field/singularities.h"
 #include "miqp/branch_and_bound.h"
 #include "param/relaxed.h"
 #include "refine/refine.h"
@@ -38,6 +39,19 @@ struct RemeshOptions {
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
   std::vector<Vec3> userField;  // optional: one direction per face replaces the smooth cross field
   field::CrossFieldOptions field;
+  // Cones of valence <= 0, and here also of valence 1 and 2, are split into cones of valence
+  // >= 3 (field/singularities.h). A valence-1 vertex is the corner of one quad whose two edges
+  // there coincide (a repeated corner: extraction cannot close it). A valence-2 vertex is the
+  // corner of two quads sharing both its edges, so one of the two corners is at least 180
+  // degrees wherever the surface is flat at the scale of the quads: folded (scaled Jacobian
+  // <= 0) for the quad check. Measured on randomSphere(1..3) at edge-rel 0.05 on the sphere
+  // (minValence 2, no smoothing): 3-4 quads per seed stayed folded after untangling, 7 of the
+  // 10 at a valence-2 vertex.
+  field::SingularityOptions singularities = [] {
+    field::SingularityOptions s;
+    s.minValence = 3;
+    return s;
+  }();
   field::CutGraphOptions cut;
   param::RelaxedOptions relaxed;       // sizing and alpha are taken from above
   decimate::DecimateOptions decimate;  // ablations: collapses = false, splitIntegerCritical = false
@@ -62,6 +76,20 @@ struct RemeshOptions {
   // ... and also when the result with them needed a grid more than this many times finer
   // than requested (then the coarser valid result of the two is returned).
   double maxScaleWithFeatures = 4.0;
+  // Inspection surface (paper Fig. 7: "the quad mesh is mapped back onto the sphere to better
+  // inspect the result"): a mesh with the SAME faces (vertex indices) as the input but other
+  // vertex positions. When given, stages 1-7 still run on the input, and stages 8-9 use it:
+  // each quad vertex keeps its input triangle and barycentric coordinates, evaluated on these
+  // positions; untangling and the quad check (folds, orientation, distances, topology) take it
+  // as the surface. For inputs whose own geometry makes 3D quad checks meaningless (the
+  // self-intersecting random sphere). Not owned; must outlive the call. Error(Mismatch) if the
+  // faces differ.
+  const TriMesh* inspectionSurface = nullptr;
+  // Laplacian passes on the inspection surface before untangling (remesh/untangle.h
+  // smoothOnSurface; the paper smooths its Fig. 7 too). The placement through a map made for
+  // another geometry squeezes the quads wherever the two surfaces differ most; a few passes
+  // even that out. 0: the quads stay at the images of their grid points until untangling.
+  int inspectionSmoothing = 3;
   extract::ExtractOptions extract;
   verify::QuadCheckOptions check;  // stage 9 (distances sampled with check.samples)
   std::uint64_t seed = 1;          // only where randomness enters (sampling in the check)
@@ -72,6 +100,7 @@ struct RemeshOptions {
 struct RemeshStats {
   Index inputVertices = 0, inputFaces = 0;
   Index cones = 0, featureVertices = 0, featureEdges = 0;
+  Index splitCones = 0, coneQuarterMoves = 0;  // field::Singularities::splitCones / quarterMoves
   Index relaxedFlipsUnconstrained = 0, relaxedOrientationRows = 0;
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
   Index separators = 0;  // separator inequalities added
@@ -81,17 +110,18 @@ struct RemeshStats {
   double requestedQuads = 0;        // area / h^2
   Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
   Index foldedBeforeUntangling =
-      0;                 // folded quads of the last attempt before untangle.h moved them
-  int refineLevels = 0;  // 1:4 subdivisions of M_int by stage 7 (0: not refined)
+      0;                      // folded quads of the last attempt before untangle.h moved them
+  int refineLevels = 0;       // 1:4 subdivisions of M_int by stage 7 (0: not refined)
   std::string energy = "E4";  // of stage 6
   bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
+  bool onInspectionSurface = false;   // quads placed and checked on options.inspectionSurface
   int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
   double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 
 struct RemeshResult {
-  PolyMesh quads;        // vertices on the input surface
+  PolyMesh quads;        // vertices on the input surface (on the inspection surface if given)
   ParamMesh integerMap;  // M_int: M_- with its integer-grid map (corner uv)
   verify::QuadCheckReport quadCheck;
   verify::MapCheckReport mapCheck;

@@ -2,6 +2,7 @@
 #include "remesh/untangle.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "verify/bvh.h"
@@ -22,17 +23,80 @@ struct Surface {
   }
   verify::TriangleBvh bvh;
   double diagonal;
+  double minArea4 = 4e-10 * diagonal * diagonal;  // 4 x the smallest quad area kept
   Vec3 project(const Vec3& p) const { return bvh.closest(p).point; }
 };
 
-// The quality of a quad: its scaled Jacobian, or below -1 if it is turned against the surface
-// (the verifier's test).
-double quadQuality(const PolyMesh& q, Index f, const Surface& s) {
-  if (q.degree(f) != 4) return 1;
-  const double sj = verify::quadScaledJacobian(q, f);
-  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal))
-    return -2 + 0.5 * std::max(-1.0, std::min(1.0, sj));
-  return sj;
+// The quality of a quad: its scaled Jacobian (the verifier's definition: the worst corner
+// against the quad's average normal), or below -1 if it is turned against the surface (the
+// verifier's test); and its energy: sum over the corners of max(0, tau - corner value)^2, plus
+// 100 when it is turned against the surface.
+struct QuadScore {
+  double quality = 1, energy = 0;
+};
+QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau) {
+  QuadScore r;
+  if (q.degree(f) != 4) return r;
+  const Index* v = q.face(f);
+  Vec3 e1[4], e2[4], n = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) {
+    e1[i] = q.positions[v[(i + 1) % 4]] - q.positions[v[i]];
+    e2[i] = q.positions[v[(i + 3) % 4]] - q.positions[v[i]];
+    n += e1[i].cross(e2[i]);
+  }
+  const double nn = n.norm();
+  for (int i = 0; i < 4; ++i) {
+    const double l = e1[i].norm() * e2[i].norm();
+    const double c =
+        (nn > 0 && l > 0) ? std::clamp(n.dot(e1[i].cross(e2[i])) / (nn * l), -1.0, 1.0) : 0.0;
+    r.energy += c < tau ? (tau - c) * (tau - c) : 0.0;
+  }
+  // The verifier's own function for the verdict (same formula, bit for bit); a quad shrunk to
+  // almost nothing (a projection onto the closest surface vertex) counts as folded.
+  r.quality = nn > s.minArea4 ? verify::quadScaledJacobian(q, f) : 0.0;
+  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal)) {
+    r.quality = -2 + 0.5 * std::max(-1.0, std::min(1.0, r.quality));
+    r.energy += 100;
+  }
+  return r;
+}
+
+// Edge neighbours and faces of every vertex, and which vertices are on the boundary.
+struct VertexRings {
+  explicit VertexRings(const PolyMesh& q) : nbr(q.numVertices()), faceOf(q.numVertices()) {
+    const Index V = q.numVertices();
+    for (Index f = 0; f < q.numFaces(); ++f) {
+      const Index* c = q.face(f);
+      const Index d = q.degree(f);
+      for (Index i = 0; i < d; ++i) {
+        nbr[c[i]].push_back(c[(i + 1) % d]), nbr[c[i]].push_back(c[(i + d - 1) % d]);
+        faceOf[c[i]].push_back(f);
+      }
+    }
+    boundary.assign(V, 0);
+    for (Index v = 0; v < V; ++v) {
+      std::sort(nbr[v].begin(), nbr[v].end());
+      for (size_t i = 0; i < nbr[v].size(); ++i) {  // an interior vertex sees each neighbour twice
+        if (i + 1 < nbr[v].size() && nbr[v][i + 1] == nbr[v][i]) {
+          ++i;
+          continue;
+        }
+        boundary[v] = 1;
+      }
+      nbr[v].erase(std::unique(nbr[v].begin(), nbr[v].end()), nbr[v].end());
+    }
+  }
+  std::vector<std::vector<Index>> nbr, faceOf;
+  std::vector<char> boundary;
+};
+
+// Twice the vector area of a polygon.
+Vec3 vectorArea(const PolyMesh& q, Index f) {
+  const Index* c = q.face(f);
+  const Index d = q.degree(f);
+  Vec3 a = Vec3::Zero();
+  for (Index i = 0; i < d; ++i) a += q.positions[c[i]].cross(q.positions[c[(i + 1) % d]]);
+  return a;
 }
 
 }  // namespace
@@ -42,8 +106,12 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
   UntangleResult res;
   const Surface s(surface);
   const Index V = q.numVertices(), F = q.numFaces();
-  std::vector<double> quality(F);
-  for (Index f = 0; f < F; ++f) quality[f] = quadQuality(q, f, s);
+  const double tau = std::max(opt.targetQuality, opt.energyQuality);
+  std::vector<double> quality(F), energy(F);
+  for (Index f = 0; f < F; ++f) {
+    const QuadScore sc = quadScore(q, f, s, tau);
+    quality[f] = sc.quality, energy[f] = sc.energy;
+  }
   auto count = [&](double below) {
     return static_cast<Index>(
         std::count_if(quality.begin(), quality.end(), [&](double x) { return !(x > below); }));
@@ -53,27 +121,9 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
   if (res.foldedBefore == 0) return res;
 
   // Quads and edge neighbours per vertex; boundary vertices stay where they are.
-  std::vector<std::vector<Index>> nbr(V), faceOf(V);
-  for (Index f = 0; f < F; ++f) {
-    const Index* c = q.face(f);
-    const Index d = q.degree(f);
-    for (Index i = 0; i < d; ++i) {
-      nbr[c[i]].push_back(c[(i + 1) % d]), nbr[c[i]].push_back(c[(i + d - 1) % d]);
-      faceOf[c[i]].push_back(f);
-    }
-  }
-  std::vector<char> boundary(V, 0);
-  for (Index v = 0; v < V; ++v) {
-    std::sort(nbr[v].begin(), nbr[v].end());
-    for (size_t i = 0; i < nbr[v].size(); ++i) {  // an interior vertex sees each neighbour twice
-      if (i + 1 < nbr[v].size() && nbr[v][i + 1] == nbr[v][i]) {
-        ++i;
-        continue;
-      }
-      boundary[v] = 1;
-    }
-    nbr[v].erase(std::unique(nbr[v].begin(), nbr[v].end()), nbr[v].end());
-  }
+  const VertexRings vr(q);
+  const std::vector<std::vector<Index>>&nbr = vr.nbr, &faceOf = vr.faceOf;
+  const std::vector<char>& boundary = vr.boundary;
 
   std::vector<char> movable(V, 0);
   auto markBad = [&] {
@@ -88,47 +138,78 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
         for (Index w : nbr[v]) next[w] = 1;
     movable.swap(next);
   };
-  auto worstAround = [&](Index v) {
-    double w = std::numeric_limits<double>::infinity();
-    for (Index f : faceOf[v]) w = std::min(w, quality[f]);
-    return w;
+  // The state around v: min(worst quality, target) first, then the energy of its quads.
+  struct Around {
+    double worst = 0, energy = 0;
+  };
+  auto around = [&](Index v) {
+    Around a{std::numeric_limits<double>::infinity(), 0};
+    for (Index f : faceOf[v]) a.worst = std::min(a.worst, quality[f]), a.energy += energy[f];
+    a.worst = std::min(a.worst, opt.targetQuality);
+    return a;
+  };
+  auto better = [](const Around& a, const Around& b) {  // is a better than b?
+    if (a.worst > b.worst + 1e-9) return true;
+    return a.worst >= b.worst - 1e-12 && a.energy < b.energy * (1 - 1e-9) - 1e-15;
   };
   markBad();
-  int rings = 0;
-  for (int sweep = 0; sweep < opt.sweeps && res.badAfter > 0; ++sweep) {
+  int rings = 0;  // grown so far
+  std::vector<Vec3> candidates;
+  std::vector<QuadScore> scores, bestScores;
+  for (int sweep = 0; sweep < opt.sweeps && count(0) > 0; ++sweep) {
     bool improved = false;
     for (Index v = 0; v < V; ++v) {
-      if (!movable[v] || boundary[v] || nbr[v].empty()) continue;
-      const double current = worstAround(v);
-      if (current > opt.targetQuality) continue;
-      Vec3 avg = Vec3::Zero(), centroid = Vec3::Zero();
-      for (Index w : nbr[v]) avg += q.positions[w];
-      avg /= static_cast<double>(nbr[v].size());
-      for (Index f : faceOf[v])
-        for (Index i = 0; i < q.degree(f); ++i) centroid += q.positions[q.face(f)[i]];
-      centroid /= static_cast<double>(4 * faceOf[v].size());
+      // A vertex of two quads stays: on a piecewise flat surface only a surface vertex (where
+      // the cone of the map is placed) can give both its corners less than 180 degrees.
+      if (!movable[v] || boundary[v] || nbr[v].size() < 3) continue;
+      const Around current = around(v);
+      if (current.energy == 0) continue;  // every corner around v is fine
+      Vec3 avg = Vec3::Zero(), centroid = Vec3::Zero(), normal = Vec3::Zero();
+      double length = 0;
       const Vec3 p = q.positions[v];
-      std::vector<Vec3> candidates = {avg,      0.5 * (p + avg),      0.75 * p + 0.25 * avg,
-                                      centroid, 0.5 * (p + centroid), p + 1.5 * (avg - p)};
+      for (Index w : nbr[v]) avg += q.positions[w], length += (q.positions[w] - p).norm();
+      avg /= static_cast<double>(nbr[v].size());
+      length /= static_cast<double>(nbr[v].size());
+      for (Index f : faceOf[v]) {
+        for (Index i = 0; i < q.degree(f); ++i) centroid += q.positions[q.face(f)[i]];
+        normal += vectorArea(q, f);
+      }
+      centroid /= static_cast<double>(4 * faceOf[v].size());
+      candidates = {avg,      0.5 * (p + avg),      0.75 * p + 0.25 * avg,
+                    centroid, 0.5 * (p + centroid), p + 1.5 * (avg - p)};
       for (Index w : nbr[v]) candidates.push_back(0.5 * (p + q.positions[w]));
-      double best = current;
+      // A pattern search in the plane of the quads around v: 8 directions, 4 step lengths.
+      if (normal.norm() > 0 && length > 0) {
+        normal.normalize();
+        const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        for (double step : {0.3, 0.1, 0.03, 0.01})
+          for (int k = 0; k < 8; ++k) {
+            const double a = k * 0.785398163397448309616;
+            candidates.push_back(p + step * length * (std::cos(a) * t1 + std::sin(a) * t2));
+          }
+      }
+      Around best = current;
       Vec3 bestPos = p;
-      std::vector<double> bestQ;
+      bestScores.clear();
       for (const Vec3& c : candidates) {
         q.positions[v] = s.project(c);
-        std::vector<double> qs;
-        double worst = std::numeric_limits<double>::infinity();
-        for (Index f : faceOf[v])
-          qs.push_back(quadQuality(q, f, s)), worst = std::min(worst, qs.back());
-        if (worst > best + 1e-9) best = worst, bestPos = q.positions[v], bestQ = std::move(qs);
+        scores.clear();
+        Around a{std::numeric_limits<double>::infinity(), 0};
+        for (Index f : faceOf[v]) {
+          scores.push_back(quadScore(q, f, s, tau));
+          a.worst = std::min(a.worst, scores.back().quality), a.energy += scores.back().energy;
+        }
+        a.worst = std::min(a.worst, opt.targetQuality);
+        if (better(a, best)) best = a, bestPos = q.positions[v], bestScores.swap(scores);
       }
       q.positions[v] = bestPos;
-      if (bestQ.empty()) continue;
-      for (size_t k = 0; k < faceOf[v].size(); ++k) quality[faceOf[v][k]] = bestQ[k];
+      if (bestScores.empty()) continue;
+      for (size_t k = 0; k < faceOf[v].size(); ++k)
+        quality[faceOf[v][k]] = bestScores[k].quality, energy[faceOf[v][k]] = bestScores[k].energy;
       ++res.moves;
-      improved = true;
+      improved = improved || best.worst > current.worst + 1e-9 ||
+                 best.energy < current.energy * (1 - opt.minEnergyDecrease);
     }
-    res.badAfter = count(opt.targetQuality);
     if (!improved) {
       if (rings >= opt.ringGrowth || count(0) == 0) break;
       ++rings;
@@ -138,6 +219,24 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
   }
   res.badAfter = count(opt.targetQuality), res.foldedAfter = count(0);
   return res;
+}
+
+void smoothOnSurface(PolyMesh& q, const TriMesh& surface, int passes, double lambda) {
+  if (passes <= 0) return;
+  const Surface s(surface);
+  const VertexRings vr(q);
+  std::vector<Vec3> next;
+  for (int pass = 0; pass < passes; ++pass) {
+    next = q.positions;
+    for (Index v = 0; v < q.numVertices(); ++v) {
+      if (vr.boundary[v] || vr.nbr[v].empty()) continue;
+      Vec3 avg = Vec3::Zero();
+      for (Index w : vr.nbr[v]) avg += q.positions[w];
+      avg /= static_cast<double>(vr.nbr[v].size());
+      next[v] = s.project(q.positions[v] + lambda * (avg - q.positions[v]));
+    }
+    q.positions.swap(next);
+  }
 }
 
 }  // namespace rmiq::remesh

@@ -4,10 +4,13 @@
 // corner with scaled Jacobian <= 0 where the map bends over a curved region or next to a cone)
 // or turned against the surface. Vertices of such quads are moved, one at a time, to the best
 // of a few candidate positions on the input surface (towards the average of their neighbours,
-// projected), and a move is kept only if it raises the worst quality of the quads around the
-// vertex: the search never makes a quad worse than the worst one it started from. The set of
-// movable vertices grows by one ring while quads stay folded. The connectivity, and so the
-// topology, does not change; stage 9 verifies the result as before.
+// and a pattern search in the plane of its quads, projected), and a move is kept only if it
+// raises the worst quality of the quads around the vertex (counted up to targetQuality), or
+// keeps it and lowers their corner energy (UntangleOptions::energyQuality), so neighbours of a
+// folded quad can make room for it: the worst quad around a moved vertex never gets worse than
+// min(its quality, targetQuality). Vertices of two quads are not moved. The set of movable
+// vertices grows by one ring while quads stay folded. The connectivity, and so the topology,
+// does not change; stage 9 verifies the result as before.
 #pragma once
 #include "mesh/meshes.h"
 
@@ -17,6 +20,11 @@ struct UntangleOptions {
   int sweeps = 60;              // passes over the movable vertices
   int ringGrowth = 3;           // at most this many extra rings around the bad quads become movable
   double targetQuality = 0.05;  // quads below this scaled Jacobian are "bad" (0 is folded)
+  // Once the worst quad around a vertex is at targetQuality, moves may still lower the energy
+  // sum over corners of max(0, energyQuality - corner value)^2 of its quads (without letting the
+  // worst one drop): the neighbours of a folded quad make room for it.
+  double energyQuality = 0.3;
+  double minEnergyDecrease = 1e-3;  // a sweep whose moves lower the energy less has converged
 };
 
 struct UntangleResult {
@@ -27,5 +35,11 @@ struct UntangleResult {
 
 UntangleResult untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,
                                    const UntangleOptions& options = {});
+
+// `passes` Jacobi passes of Laplacian smoothing on the surface: every interior vertex moves
+// by `lambda` towards the average of its edge neighbours and is projected back onto the
+// surface (closest point); boundary vertices stay. For quads placed on an inspection surface
+// (paper Fig. 7: "mapped back onto the sphere and smoothed"), not for the quads on the input.
+void smoothOnSurface(PolyMesh& quads, const TriMesh& surface, int passes, double lambda = 0.5);
 
 }  // namespace rmiq::remesh

@@ -3,14 +3,17 @@
 // meshes (closed, with sharp features, with one and two boundaries) at a coarse and a fine
 // size the result is a verified pure quad mesh of the input's topology on an integer-grid map
 // without flipped triangles; the greedy baselines fail where rmiq does not; and a size that
-// cannot be reached is reported as a larger scale, not as an invalid result.
+// cannot be reached is reported as a larger scale, not as an invalid result; and the paper's
+// random spheres (Fig. 7) give valid maps whose quads are valid on the sphere.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
+#include "mesh/error.h"
 #include "mesh/examples.h"
 #include "mesh/topology.h"
 #include "param/relaxed.h"
@@ -190,25 +193,54 @@ TEST(Remesh, UnreachableSizeGivesAValidMeshWithMoreQuads) {
               x.seconds);
 }
 
-// The paper's Fig. 7 input: the 254-vertex sphere with random vertex positions (178 cones).
-// KNOWN FAILURE of remesh (not of this test), found with the committed library (598192b):
-//   remesh(examples::randomSphere(1), {sizing.edgeRel = 0.05, miqp.timeLimit = 5,
-//          check.samples = 5000, features.detectSharpEdges = false,
-//          miqp.maxScaleDoublings = 3})
-// returns valid = false after 59 s: the map is valid (0 flipped) but after 7 refinement
-// attempts at scale 8 the quad mesh has "2 unclosed faces; 4550 folded quads; 5027 flipped
-// quads" (588473 quads). randomSphere(2) at edge-rel 0.1 (default maxScaleDoublings) runs out
-// of memory (std::bad_alloc under a 5 GB limit) in extraction after 50 s of miqp, which ends
-// at a very large scale. Skipped until remesh handles it; remove the skip to reproduce.
+// The paper's Fig. 7: the 254-vertex sphere with every vertex moved to a random point of the
+// unit cube (a crumpled, self-intersecting surface; about 180 cones), remeshed at edge-rel 0.05,
+// and the quad mesh "mapped back onto the sphere to better inspect the result": stages 1-7 run
+// on the random positions, the quads are placed on (and checked against) the sphere the
+// positions came from (RemeshOptions::inspectionSurface). Without sharp edges: most edges of
+// the crumpled surface are sharper than 35 degrees, and the paper's experiment has none. The
+// map is valid, the quad mesh on the sphere too, with the sphere's Euler characteristic.
 TEST(Remesh, RandomSphereOfThePaper) {
-  GTEST_SKIP() << "remesh(randomSphere(1), edge-rel 0.05): valid=false, 2 unclosed faces, "
-                  "4550 folded quads, 5027 flipped quads at scale 8";
-  const TriMesh mesh = examples::randomSphere(1);
+  const TriMesh sphere = examples::randomSphereBase();
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    const TriMesh mesh = examples::randomSphere(seed);
+    ASSERT_EQ(mesh.faces, sphere.faces);
+    remesh::RemeshOptions o = fastOptions(0.05);
+    o.miqp.timeLimit = 10;
+    o.features.detectSharpEdges = false;
+    o.inspectionSurface = &sphere;
+    const Timed x = run(mesh, o);
+    const auto& r = x.r;
+    const std::string label = "random sphere " + std::to_string(seed) + " edge-rel 0.05";
+    expectValidRemesh(sphere, r, label);
+    EXPECT_TRUE(r.stats.onInspectionSurface) << label;
+    EXPECT_EQ(r.quadCheck.topology.eulerCharacteristic, 2) << label;
+    EXPECT_EQ(analyzeTopology(r.quads).eulerCharacteristic, 2) << label;
+    EXPECT_GT(r.stats.cones, 150) << label;
+    // Every quad vertex is on the sphere's triangles (within the distance check's samples).
+    EXPECT_LT(r.quadCheck.hausdorffRel, 0.02) << label;
+    std::printf(
+        "[remesh] %s: %d cones (%d split), %d quads, %d irregular vertices, scale %.3g, %d "
+        "attempts, SJ min %.3f, %d folded before untangling; %.2f s\n",
+        label.c_str(), static_cast<int>(r.stats.cones), static_cast<int>(r.stats.splitCones),
+        static_cast<int>(r.quads.numFaces()),
+        static_cast<int>(r.quadCheck.irregularInterior + r.quadCheck.irregularBoundary),
+        r.stats.scale, r.stats.attempts, r.quadCheck.sjMin,
+        static_cast<int>(r.stats.foldedBeforeUntangling), x.seconds);
+  }
+}
+
+// An inspection surface must have the input's faces: another mesh is refused before any stage.
+TEST(Remesh, InspectionSurfaceOfOtherConnectivityIsRefused) {
+  const TriMesh mesh = examples::randomSphere(1), other = examples::sphere(2);
   remesh::RemeshOptions o = fastOptions(0.05);
-  o.features.detectSharpEdges = false;
-  o.miqp.maxScaleDoublings = 3;  // the default 10 can run out of memory in extraction (see above)
-  const Timed x = run(mesh, o);
-  expectValidRemesh(mesh, x.r, "random sphere 1 edge-rel 0.05");
+  o.inspectionSurface = &other;
+  try {
+    remesh::remesh(mesh, o);
+    FAIL() << "expected Mismatch";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Mismatch) << e.what();
+  }
 }
 
 }  // namespace
@@ -221,7 +253,8 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
   const TriMesh mesh = examples::sphere();
   const double diag = boundingBoxDiagonal(mesh.positions);
   remesh::RemeshOptions o = fastOptions(0.1);
-  for (const Vec3& p : mesh.positions) o.sizing.vertexSizing.push_back((p.z() > 0 ? 0.04 : 0.12) * diag);
+  for (const Vec3& p : mesh.positions)
+    o.sizing.vertexSizing.push_back((p.z() > 0 ? 0.04 : 0.12) * diag);
   const Timed x = run(mesh, o);
   const auto& r = x.r;
   expectValidRemesh(mesh, r, "sphere with non-uniform sizing");
@@ -234,7 +267,8 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
   }
   // Edge lengths 3x apart would be 9x the quads per area, but a flat metric with the
   // sphere's 8 cones can only change its density slowly: ask for clearly more, 1.5x.
-  EXPECT_GT(2 * upper, 3 * lower) << upper << " quads on the fine half, " << lower << " on the coarse";
+  EXPECT_GT(2 * upper, 3 * lower) << upper << " quads on the fine half, " << lower
+                                  << " on the coarse";
   std::printf("[remesh] sphere, sizing 0.04 / 0.12: %d quads above, %d below (E3); %.2f s\n",
               static_cast<int>(upper), static_cast<int>(lower), x.seconds);
 }
