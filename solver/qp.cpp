@@ -134,8 +134,8 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
 namespace {
 
 // Mehrotra predictor-corrector on  min 1/2 y'Hy + h'y  s.t.  C y - s = d,  s >= 0,  dual z >= 0.
-// `newton(rd, rp, rc, dy, ds, dz)` solves one linearized KKT system; the two paths below differ
-// only in how (the low-rank one also keeps y implicit).
+// The two paths below differ only in how they solve the linearized KKT system (the low-rank
+// one also keeps y implicit).
 struct IpmState {
   Vector s, z;
   int iterations = 0;
@@ -145,6 +145,31 @@ struct IpmState {
 
 double stepTo(const Vector& x, const Vector& dx, double tau) {
   return std::min(1.0, tau * maxStep(x, dx));
+}
+
+// One Mehrotra predictor-corrector step around `newton(rc, dx, ds, dz)`, the linearized KKT
+// solve for a complementarity target rc; advances the path's primal unknowns x, s and z.
+template <class Newton>
+bool predictorCorrector(Newton&& newton, double mu, Vector& x, IpmState& st) {
+  Vector& s = st.s;
+  Vector& z = st.z;
+  const Index m = s.size();
+  Vector dxA, dsA, dzA;
+  newton(Vector(-s.cwiseProduct(z)), dxA, dsA, dzA);  // affine scaling (predictor)
+  const double muAff = (s + maxStep(s, dsA) * dsA).dot(z + maxStep(z, dzA) * dzA) / m;
+  const double sigma = std::pow(muAff / mu, 3);
+  Vector dx, ds, dz;
+  newton(Vector(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu)), dx,
+         ds, dz);
+  const double tau = std::max(0.9, 1.0 - mu);
+  const double ap = stepTo(s, ds, tau), ad = stepTo(z, dz, tau);
+  x += ap * dx;
+  s += ap * ds;
+  z += ad * dz;
+  if (x.allFinite() && z.allFinite()) return true;
+  st.status = QpStatus::NumericalFailure;
+  st.message = "the interior-point iteration diverged";
+  return false;
 }
 
 }  // namespace
@@ -202,22 +227,7 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
       da = g + dz;
       ds = (rc - s.cwiseProduct(dz)).cwiseQuotient(z);
     };
-    Vector daA, dsA, dzA;
-    step(-s.cwiseProduct(z), daA, dsA, dzA);  // affine scaling (predictor)
-    const double muAff = (s + maxStep(s, dsA) * dsA).dot(z + maxStep(z, dzA) * dzA) / m;
-    const double sigma = std::pow(muAff / mu, 3);
-    Vector da, ds, dz;
-    step(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu), da, ds, dz);
-    const double tau = std::max(0.9, 1.0 - mu);
-    const double ap = stepTo(s, ds, tau), ad = stepTo(z, dz, tau);
-    a += ap * da;
-    s += ap * ds;
-    z += ad * dz;
-    if (!a.allFinite() || !z.allFinite()) {
-      st.status = QpStatus::NumericalFailure;
-      st.message = "the interior-point iteration diverged";
-      return;
-    }
+    if (!predictorCorrector(step, mu, a, st)) return;
   }
 }
 
@@ -271,22 +281,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
       ds = C * dy + rp;
       dz = (rc - z.cwiseProduct(ds)).cwiseQuotient(s);
     };
-    Vector dyA, dsA, dzA;
-    step(-s.cwiseProduct(z), dyA, dsA, dzA);  // affine scaling (predictor)
-    const double muAff = (s + maxStep(s, dsA) * dsA).dot(z + maxStep(z, dzA) * dzA) / m;
-    const double sigma = std::pow(muAff / mu, 3);
-    Vector dy, ds, dz;
-    step(-s.cwiseProduct(z) - dsA.cwiseProduct(dzA) + Vector::Constant(m, sigma * mu), dy, ds, dz);
-    const double tau = std::max(0.9, 1.0 - mu);
-    const double ap = stepTo(s, ds, tau), ad = stepTo(z, dz, tau);
-    y += ap * dy;
-    s += ap * ds;
-    z += ad * dz;
-    if (!y.allFinite()) {
-      st.status = QpStatus::NumericalFailure;
-      st.message = "the interior-point iteration diverged";
-      return;
-    }
+    if (!predictorCorrector(step, mu, y, st)) return;
   }
 }
 
