@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "mesh/union_find.h"
+#include "param/relaxed.h"
 
 namespace rmiq::miqp {
 namespace {
@@ -55,31 +56,17 @@ std::vector<Vec2> GridProblem::cornerUV(const solver::Vector& x) const {
   return uv;
 }
 
-namespace {
-
-constexpr double kQuarterTurn = 1.57079632679489661923;
-
-// Angle sums per vertex in quarter turns (corners of face f are 3f, 3f+1, 3f+2).
-std::vector<double> angleSums(const std::vector<Vec2>& uv, const std::vector<Index>& cornerWedge,
-                              const std::vector<Index>& wedgeVertex, Index numVertices) {
-  std::vector<double> sum(numVertices, 0.0);
-  for (size_t c = 0; c < uv.size(); ++c) {
-    const size_t f = c / 3, i = c % 3;
-    const Vec2 e1 = uv[3 * f + (i + 1) % 3] - uv[c], e2 = uv[3 * f + (i + 2) % 3] - uv[c];
-    sum[wedgeVertex[cornerWedge[c]]] += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
-  }
-  return sum;
+std::vector<Index> GridProblem::cornerVertex() const {
+  std::vector<Index> v(cornerWedge.size());
+  for (size_t c = 0; c < v.size(); ++c) v[c] = wedgeVertex[cornerWedge[c]];
+  return v;
 }
 
-}  // namespace
-
 bool GridProblem::keepsVertexAngles(const std::vector<Vec2>& uv) const {
-  const std::vector<double> sum =
-      angleSums(uv, cornerWedge, wedgeVertex, static_cast<Index>(interiorQuarterTurns.size()));
-  for (size_t v = 0; v < sum.size(); ++v)
-    if (interiorQuarterTurns[v] >= 0 &&
-        std::lround(sum[v] / kQuarterTurn) != interiorQuarterTurns[v])
-      return false;
+  const std::vector<int> turns = param::vertexQuarterTurns(
+      uv, cornerVertex(), static_cast<Index>(interiorQuarterTurns.size()));
+  for (size_t v = 0; v < turns.size(); ++v)
+    if (interiorQuarterTurns[v] >= 0 && turns[v] != interiorQuarterTurns[v]) return false;
   return true;
 }
 
@@ -483,15 +470,13 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
 
   assembleFaceTerms(g, opt.alpha, opt.orientation, opt.e3);
   {
-    const std::vector<double> sum = angleSums(g.domainUV, g.cornerWedge, g.wedgeVertex, V);
-    g.interiorQuarterTurns.assign(V, -1);
+    g.interiorQuarterTurns = param::vertexQuarterTurns(g.domainUV, g.cornerVertex(), V);
     std::vector<char> boundary(V, 0);
     for (Index h = 0; h < H; ++h)
       if (opp[h] == kInvalid)
         boundary[faces[h / 3][h % 3]] = boundary[vertexAtCorner(cornerTo(h))] = 1;
     for (Index v = 0; v < V; ++v)
-      if (!boundary[v])
-        g.interiorQuarterTurns[v] = static_cast<int>(std::lround(sum[v] / kQuarterTurn));
+      if (boundary[v]) g.interiorQuarterTurns[v] = -1;
   }
   return g;
 }

@@ -78,6 +78,8 @@ struct GridProblem {
   std::vector<int> interiorQuarterTurns;
   // Whether the corner positions keep interiorQuarterTurns (cornerUV without flipped triangles).
   bool keepsVertexAngles(const std::vector<Vec2>& cornerUV) const;
+  // Per corner: its vertex of M_- (wedgeVertex[cornerWedge[c]]).
+  std::vector<Index> cornerVertex() const;
 
   // The transition of halfedge h under solution x.
   decimate::Rigid transition(Index h, const solver::Vector& x) const;

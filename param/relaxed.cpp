@@ -30,6 +30,17 @@ Index releaseFeatureLines(ParamVariables& vars, Drop&& drop) {
   return dropped;
 }
 
+// Drops the feature-line rows through a vertex v with releasedVertex[v], by mesh vertex: a line
+// may constrain another wedge of the vertex (across a seam) than a given triangle's own corner.
+Index releaseFeatureLinesAt(ParamVariables& vars, const field::ChartLayout& layout,
+                            const std::vector<char>& releasedVertex) {
+  return releaseFeatureLines(vars, [&](size_t i) {
+    for (auto [k, a] : vars.featureLines[i].terms)
+      if (k < 2 * vars.numWedges && releasedVertex[layout.wedgeVertex[k / 2]]) return true;
+    return false;
+  });
+}
+
 // Feature lines can make a triangle impossible to orient, found exactly after eliminating the
 // equalities, before any solve:
 //  - they pin all three corners to one iso-line (two feature curves that the field makes the
@@ -80,12 +91,8 @@ void dropInfeasibleFeatureLines(const TriMesh& mesh, const field::ChartLayout& l
       any = true;
     }
     if (!any) return;
-    if (releaseFeatureLines(vars, [&](size_t i) {
-          for (auto [k, a] : vars.featureLines[i].terms)
-            if (k < 2 * vars.numWedges && release[layout.wedgeVertex[k / 2]]) return true;
-          return false;
-        }) == 0)
-      return;  // impossible for another reason: left to the solver
+    // none dropped: impossible for another reason, left to the solver
+    if (releaseFeatureLinesAt(vars, layout, release) == 0) return;
   }
 }
 
@@ -146,20 +153,32 @@ FlipCount countFlips(const std::vector<Vec2>& uv) {
   return c;
 }
 
-std::vector<Index> wrongWindingFaces(const TriMesh& mesh, const Connectivity& conn,
-                                     const field::Singularities& sing, const std::vector<Vec2>& uv,
-                                     Index& vertices) {
-  std::vector<double> sum(mesh.numVertices(), 0.0);
+std::vector<int> vertexQuarterTurns(const std::vector<Vec2>& uv,
+                                    const std::vector<Index>& cornerVertex, Index numVertices) {
+  std::vector<double> sum(numVertices, 0.0);
   for (size_t c = 0; c < uv.size(); ++c) {
     const size_t f = c / 3, i = c % 3;
     const Vec2 e1 = uv[3 * f + (i + 1) % 3] - uv[c], e2 = uv[3 * f + (i + 2) % 3] - uv[c];
-    sum[mesh.faces[f][i]] += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
+    sum[cornerVertex[c]] += std::atan2(e1.x() * e2.y() - e1.y() * e2.x(), e1.dot(e2));
   }
+  std::vector<int> quarters(numVertices);
+  for (Index v = 0; v < numVertices; ++v)
+    quarters[v] = static_cast<int>(std::lround(sum[v] / 1.57079632679489661923));
+  return quarters;
+}
+
+std::vector<Index> wrongWindingFaces(const TriMesh& mesh, const Connectivity& conn,
+                                     const field::Singularities& sing, const std::vector<Vec2>& uv,
+                                     Index& vertices) {
+  std::vector<Index> cornerVertex(3 * mesh.faces.size());
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int i = 0; i < 3; ++i) cornerVertex[3 * f + i] = mesh.faces[f][i];
+  const std::vector<int> turns = vertexQuarterTurns(uv, cornerVertex, mesh.numVertices());
   std::vector<Index> faces;
   vertices = 0;
   for (Index v = 0; v < mesh.numVertices(); ++v) {
     if (conn.vertexHalfedge(v) == kInvalid || conn.isBoundaryVertex(v)) continue;
-    if (std::lround(sum[v] / 1.57079632679489661923) == 4 - sing.quarters[v]) continue;
+    if (turns[v] == 4 - sing.quarters[v]) continue;
     ++vertices;
     conn.forEachOutgoing(v, [&](Index h) { faces.push_back(Connectivity::face(h)); });
   }
@@ -286,8 +305,6 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
       rebuildEqualities(p);
       continue;
     }
-    // Feature lines are released by mesh vertex: a line may constrain another wedge of a
-    // culprit's vertex (across a seam) than the culprit's own corner.
     std::vector<char> releasedVertex(mesh.numVertices(), 0), blamed(nf, 0);
     Index culprits = 0;
     auto blame = [&](Index f) {
@@ -296,18 +313,13 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
       ++culprits;
       for (Index v : mesh.faces[f]) releasedVertex[v] = 1;
     };
-    const auto touches = [&](size_t i) {
-      for (auto [k, a] : p.vars.featureLines[i].terms)
-        if (k < 2 * p.vars.numWedges && releasedVertex[layout.wedgeVertex[k / 2]]) return true;
-      return false;
-    };
     for (Index f = 0; f < nf; ++f) {
       if (!faceDone[f]) continue;
       const TriangleConstraints tc =
           orientationConstraints(mesh, layout, p.vars, f, p.faceEdgeLength[f], options.orientation);
       if (!session.feasibleWithEqualities(tc.rows)) blame(f);
     }
-    Index dropped = culprits ? releaseFeatureLines(p.vars, touches) : 0;
+    Index dropped = culprits ? releaseFeatureLinesAt(p.vars, layout, releasedVertex) : 0;
     // No feature line at a single infeasible triangle: the conflict spans several. The interior
     // point's multipliers diverge on exactly the rows that cannot hold together (a Farkas
     // certificate), so the triangles of the rows with the largest multipliers are blamed.
@@ -317,7 +329,7 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
       const double zMax = r.orientationDuals.maxCoeff();
       for (Index i = 0; i < r.orientationDuals.size(); ++i)
         if (r.orientationDuals[i] >= 1e-3 * zMax) blame(r.orientationRowFace[i]);
-      dropped = releaseFeatureLines(p.vars, touches);
+      dropped = releaseFeatureLinesAt(p.vars, layout, releasedVertex);
     }
     if (dropped == 0) attempt = std::max(attempt, 2);  // nothing local to release: the last resorts
     rebuildEqualities(p);

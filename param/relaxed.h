@@ -56,6 +56,11 @@ struct FlipCount {
 };
 FlipCount countFlips(const std::vector<Vec2>& cornerUV);
 
+// Per vertex: the angle sum of the corner UVs around it, rounded to quarter turns (4 at a regular
+// interior vertex of a map without flips); corner c = 3f+i belongs to vertex cornerVertex[c].
+std::vector<int> vertexQuarterTurns(const std::vector<Vec2>& cornerUV,
+                                    const std::vector<Index>& cornerVertex, Index numVertices);
+
 // The faces around interior vertices whose angle sum in the map (corner UVs) is not the one of
 // the field's index (4 - quarters quarter turns); `vertices` counts those vertices. A map
 // without flipped triangles can still wind twice around a vertex (angle sum 4 pi: a branch

@@ -119,7 +119,6 @@ QpResult solveQp(const QuadraticProblem& p, const QpOptions& opt) {
 
 bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const {
   const Impl& m = *impl_;
-  if (!m.sub.consistent) return false;
   if (m.Trows.rows() != m.sub.T.rows()) m.Trows = m.sub.T;
   return solver::feasibleWithEqualities(m.sub, m.Trows, rows, m.opt);
 }
@@ -145,6 +144,23 @@ struct IpmState {
 
 double stepTo(const Vector& x, const Vector& dx, double tau) {
   return std::min(1.0, tau * maxStep(x, dx));
+}
+
+// Whether the iteration ends at this iterate: converged (dual residual norm rdNorm, primal
+// residual rp and complementarity mu within tolerance) or unbounded duals (no interior point).
+bool stops(IpmState& st, double rdNorm, const Vector& rp, double mu, const QpOptions& opt,
+           double scaleD, double scaleP) {
+  if (rdNorm <= opt.tolerance * scaleD && rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP &&
+      mu <= opt.tolerance) {
+    st.status = QpStatus::Optimal;
+    return true;
+  }
+  if (!(st.z.lpNorm<Eigen::Infinity>() < 1e14)) {
+    st.status = QpStatus::Infeasible;
+    st.message = "the inequality constraints have no feasible point";
+    return true;
+  }
+  return false;
 }
 
 // One Mehrotra predictor-corrector step around `newton(rc, dx, ds, dz)`, the linearized KKT
@@ -193,18 +209,8 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
     st.iterations = it + 1;
     const Vector g = z - a;  // dy = Z (g + dz)
     const Vector rp = K * a - s - b;
-    const double rdNorm = (Ct * g).lpNorm<Eigen::Infinity>();
     const double mu = s.dot(z) / m;
-    if (rdNorm <= opt.tolerance * scaleD &&
-        rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP && mu <= opt.tolerance) {
-      st.status = QpStatus::Optimal;
-      return;
-    }
-    if (!(z.lpNorm<Eigen::Infinity>() < 1e14)) {  // unbounded duals: no interior point exists
-      st.status = QpStatus::Infeasible;
-      st.message = "the inequality constraints have no feasible point";
-      return;
-    }
+    if (stops(st, (Ct * g).lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     // Dependent rows make K singular; once s/z underflows against K the system is semidefinite:
     // a growing diagonal shift only damps the step (the residuals decide convergence).
     Eigen::MatrixXd D = K;
@@ -248,16 +254,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
     const Vector rd = H * y + h - Ct * z;
     const Vector rp = C * y - s - d;
     const double mu = s.dot(z) / m;
-    if (rd.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleD &&
-        rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP && mu <= opt.tolerance) {
-      st.status = QpStatus::Optimal;
-      return;
-    }
-    if (!(z.lpNorm<Eigen::Infinity>() < 1e14)) {
-      st.status = QpStatus::Infeasible;
-      st.message = "the inequality constraints have no feasible point";
-      return;
-    }
+    if (stops(st, rd.lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     const Vector w = z.cwiseQuotient(s);
     SparseMatrix M = H + Ct * w.asDiagonal() * C;
     if (M.nonZeros() != patternNnz) chol.analyzePattern(M), patternNnz = M.nonZeros();
@@ -372,7 +369,7 @@ bool feasibleWithEqualities(const AffineSubstitution& sub,
   if (!sub.consistent) return false;
   std::vector<Index> local(sub.numFree(), kInvalid);
   Index k = 0;
-  QuadraticProblem q;  // its inequalities only, over the k local variables
+  std::vector<LinearRow> localRows;  // the rows over the k local variables
   for (const LinearRow& row : rows) {
     LinearRow r;
     r.rhs = row.rhs;
@@ -384,21 +381,21 @@ bool feasibleWithEqualities(const AffineSubstitution& sub,
         r.terms.emplace_back(l, a * it.value());
       }
     }
-    q.inequalities.push_back(std::move(r));
+    localRows.push_back(std::move(r));
   }
   if (k == 0) {
-    for (const LinearRow& r : q.inequalities)
+    for (const LinearRow& r : localRows)
       if (r.rhs > 1e-12 * std::max(1.0, std::fabs(r.rhs))) return false;
     return true;
   }
   // min 1/2 |y|^2 subject to the rows: H = I, so Z = A^T and K = A A^T, dense and tiny (no
   // sparse factorization for a handful of variables).
-  const Index m = static_cast<Index>(q.inequalities.size());
+  const Index m = static_cast<Index>(localRows.size());
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, k);
   Vector b(m);
   for (Index i = 0; i < m; ++i) {
-    for (auto [l, a] : q.inequalities[i].terms) A(i, l) += a;
-    b[i] = q.inequalities[i].rhs;
+    for (auto [l, a] : localRows[i].terms) A(i, l) += a;
+    b[i] = localRows[i].rhs;
   }
   Vector a;
   IpmState st;
