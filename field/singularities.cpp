@@ -238,19 +238,27 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
     delta[o] = -delta[h];
   }
   std::vector<Index> hs;
-  // q of every vertex from delta (and the boundary faces' angles).
-  auto vertexQuarters = [&](Index v, bool boundary) -> long {
+  // Sector of v from spoke hs[a] over m faces (hs: v's outgoing halfedges): quads meeting there
+  // (boundary formula).
+  auto sectorQuads = [&](Index v, size_t a, size_t m) -> long {
     const size_t n = hs.size();
     double theta = 0, sumDelta = 0;
-    for (size_t k = 0; k < n; ++k) {
-      theta += geo.cornerAngle[hs[k]];
-      if (!boundary || k + 1 < n) sumDelta += delta[Connectivity::prev(hs[k])];
+    for (size_t k = 0; k < m; ++k) {
+      const Index h = hs[(a + k) % n];
+      theta += geo.cornerAngle[h];
+      if (k + 1 < m) sumDelta += delta[Connectivity::prev(h)];
     }
-    if (!boundary) return roundChecked((geo.defect[v] + sumDelta) / kHalfPi, "index", v);
-    const Index last = Connectivity::prev(hs[n - 1]);
-    const double phi0 = deviation(s.angle[Connectivity::face(hs[0])], geo.alpha[hs[0]]);
+    const Index first = hs[a], last = Connectivity::prev(hs[(a + m - 1) % n]);
+    const double phi0 = deviation(s.angle[Connectivity::face(first)], geo.alpha[first]);
     const double phi1 = deviation(s.angle[Connectivity::face(last)], geo.alpha[last]);
-    return 2 - roundChecked((theta - sumDelta - phi0 + phi1) / kHalfPi, "sector quad count", v);
+    return roundChecked((theta - sumDelta - phi0 + phi1) / kHalfPi, "sector quad count", v);
+  };
+  // q of every vertex from delta (and the boundary faces' angles).
+  auto vertexQuarters = [&](Index v, bool boundary) -> long {
+    if (boundary) return 2 - sectorQuads(v, 0, hs.size());
+    double sumDelta = 0;
+    for (Index h : hs) sumDelta += delta[Connectivity::prev(h)];
+    return roundChecked((geo.defect[v] + sumDelta) / kHalfPi, "index", v);
   };
   // Interior vertices keep at least minValence quads (q <= 4 - minValence), boundary ones one.
   const int minValence = std::max(1, options.minValence);
@@ -281,19 +289,6 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
     const size_t n = hs.size();
     if (n == 0) continue;
     const bool boundary = conn.isBoundaryVertex(v);
-    // Sector from spoke hs[a] over m faces: quads meeting there (boundary formula).
-    auto sectorQuads = [&](size_t a, size_t m) {
-      double theta = 0, sumDelta = 0;
-      for (size_t k = 0; k < m; ++k) {
-        const Index h = hs[(a + k) % n];
-        theta += geo.cornerAngle[h];
-        if (k + 1 < m) sumDelta += delta[Connectivity::prev(h)];
-      }
-      const Index first = hs[a], last = Connectivity::prev(hs[(a + m - 1) % n]);
-      const double phi0 = deviation(s.angle[Connectivity::face(first)], geo.alpha[first]);
-      const double phi1 = deviation(s.angle[Connectivity::face(last)], geo.alpha[last]);
-      return roundChecked((theta - sumDelta - phi0 + phi1) / kHalfPi, "sector quad count", v);
-    };
     const long q = vertexQuarters(v, boundary);
     if (!planned.empty() && q != planned[v])
       throw Error(ErrorCode::Internal, "cross field: splitting cones changed the index of vertex " +
@@ -323,7 +318,7 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
     bool corner = false, empty = false;
     for (size_t i = 0; i < starts.size(); ++i) {
       const size_t next = i + 1 < starts.size() ? starts[i + 1] : (boundary ? n : starts[0] + n);
-      const long k = sectorQuads(starts[i], next - starts[i]);
+      const long k = sectorQuads(v, starts[i], next - starts[i]);
       corner = corner || k != 2;
       empty = empty || k <= 0;
     }
