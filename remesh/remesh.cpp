@@ -219,15 +219,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
           if (retry.ok) q = retry;
         }
         if (!q.ok) ++st.placementWalkFailures;
-        // (clamped into the last triangle of the walk when it failed)
-        if (opt.inspectionSurface) {
-          const auto& t = surface.faces[q.face];
-          out.quads.positions[v] = q.bary[0] * surface.positions[t[0]] +
-                                   q.bary[1] * surface.positions[t[1]] +
-                                   q.bary[2] * surface.positions[t[2]];
-        } else {
-          out.quads.positions[v] = q.position;
-        }
+        // The point's input triangle and barycentric coordinates on `surface` (clamped into the
+        // last triangle of the walk when it failed); on the input itself this is q.position.
+        const auto& t = surface.faces[q.face];
+        out.quads.positions[v] = q.bary[0] * surface.positions[t[0]] +
+                                 q.bary[1] * surface.positions[t[1]] +
+                                 q.bary[2] * surface.positions[t[2]];
       }
       return 0;
     });
