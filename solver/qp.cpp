@@ -5,12 +5,16 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/active_set.h"
 #include "solver/cholesky.h"
 #include "solver/elimination.h"
 #include "solver/qp.h"
 
 namespace rmiq::solver {
 namespace {
+
+constexpr double kEmptyRow = 1e-12;        // row coefficients below this (relative) vanish
+constexpr double kDeterminedSlack = 1e-9;  // a determined row may miss its bound by this much
 
 SparseMatrix rowsToMatrix(const std::vector<LinearRow>& rows, Index n, Vector& rhs) {
   std::vector<Eigen::Triplet<double>> t;
@@ -75,6 +79,7 @@ struct QpSession::Impl {
   Vector h, yFree;      // unconstrained minimizer of the reduced problem
   SparseCholesky chol;  // of H
   bool factored = false;
+  Eigen::MatrixXd denseL;  // small H: its dense Cholesky factor, for the active-set method
   // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable Eigen::MatrixXd cachedZ;
@@ -109,6 +114,10 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
   m.chol.analyzePattern(m.H);
   m.factored = m.chol.factorize(m.H);
   if (m.factored) m.yFree = m.chol.solve(-m.h);
+  if (m.factored && m.H.rows() <= opt.maxDenseActiveSet) {
+    Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
+    if (llt.info() == Eigen::Success) m.denseL = llt.matrixL();
+  }
 }
 
 QpSession::~QpSession() = default;
@@ -302,8 +311,6 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const SparseMatrix& T = sub.T;
   Vector gRhs;
   const SparseMatrix G = rowsToMatrix(inequalities, n, gRhs);
-  const SparseMatrix C = G * T;
-  const Vector d = gRhs - G * sub.x0;
   auto done = [&](QpResult& res) { finish(session.problem, inequalities, res); };
   if (T.cols() == 0) {  // nothing free: x0 is the only candidate
     r.x = sub.x0;
@@ -315,10 +322,59 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     done(r);
     return r;
   }
+  // Presolve: a row the equalities determine completely (no free variable left) is either
+  // violated (then that row alone is the certificate) or always holds and is dropped. Kept in
+  // the interior point, such a row has no interior (s -> 0 with z free), which made the
+  // iteration diverge or claim infeasibility on feasible problems (branch-and-bound nodes
+  // whose fixes determine a separator).
+  const SparseMatrix Call = G * T;
+  const Vector dAll = gRhs - G * sub.x0;
+  const Index kAll = Call.rows();
+  Vector rowMax = Vector::Zero(kAll), gMax = Vector::Zero(kAll);
+  for (Index j = 0; j < Call.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(Call, j); it; ++it)
+      rowMax[it.row()] = std::max(rowMax[it.row()], std::fabs(it.value()));
+  for (Index j = 0; j < G.outerSize(); ++j)
+    for (SparseMatrix::InnerIterator it(G, j); it; ++it)
+      gMax[it.row()] = std::max(gMax[it.row()], std::fabs(it.value()));
+  std::vector<Index> kept;
+  kept.reserve(static_cast<size_t>(kAll));
+  for (Index i = 0; i < kAll; ++i) {
+    if (rowMax[i] > kEmptyRow * std::max(1.0, gMax[i])) {
+      kept.push_back(i);
+      continue;
+    }
+    if (dAll[i] > kDeterminedSlack * (1.0 + std::fabs(gRhs[i]))) {
+      r.status = QpStatus::Infeasible;
+      r.message = "an inequality is determined by the equalities and violated";
+      r.x = sub.x0 + T * session.yFree;
+      r.duals = Vector::Zero(kAll);
+      r.duals[i] = 1;
+      done(r);
+      return r;
+    }
+  }
+  const bool allKept = static_cast<Index>(kept.size()) == kAll;
+  std::vector<LinearRow> keptRowsStorage;
+  if (!allKept)
+    for (Index i : kept) keptRowsStorage.push_back(inequalities[static_cast<size_t>(i)]);
+  const std::vector<LinearRow>& rows = allKept ? inequalities : keptRowsStorage;
+  SparseMatrix C;
+  Vector d;
+  if (allKept) {
+    C = Call;
+    d = dAll;
+  } else {
+    Vector unused;
+    C = rowsToMatrix(rows, n, unused) * T;
+    d = Vector(static_cast<Index>(kept.size()));
+    for (size_t i = 0; i < kept.size(); ++i) d[static_cast<Index>(i)] = dAll[kept[i]];
+  }
   Vector y = session.yFree;
   if (C.rows() == 0) {
     r.x = T * y + sub.x0;
     r.status = y.allFinite() ? QpStatus::Optimal : QpStatus::NumericalFailure;
+    r.duals = Vector::Zero(kAll);
     done(r);
     return r;
   }
@@ -330,11 +386,20 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   IpmState st;
-  if (lowRank) {
+  if (session.denseL.rows() == T.cols()) {
+    const ActiveSetResult as =
+        solveDenseActiveSet(session.denseL, y, Eigen::SparseMatrix<double, Eigen::RowMajor>(C), d,
+                            opt.tolerance, opt.maxActiveSetIterations);
+    y = as.y;
+    st.status = as.status;
+    st.message = as.message;
+    st.iterations = as.iterations;
+    st.z = as.duals;
+  } else if (lowRank) {
     // Z = H^-1 C^T; the columns of rows seen in an earlier solve of this session are reused.
-    size_t reuse = std::min(session.cachedRows.size(), inequalities.size());
+    size_t reuse = std::min(session.cachedRows.size(), rows.size());
     for (size_t i = 0; i < reuse; ++i)
-      if (!sameRow(session.cachedRows[i], inequalities[i])) {
+      if (!sameRow(session.cachedRows[i], rows[i])) {
         reuse = i;
         break;
       }
@@ -349,7 +414,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     Vector a;
     interiorPointInSpan(K, d - C * y, SparseMatrix(C.transpose()), opt, scaleD, scaleP, a, st);
     y += Z * a;
-    session.cachedRows = inequalities;
+    session.cachedRows = rows;
     session.cachedZ = std::move(Z);
   } else {
     interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
@@ -357,7 +422,12 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   r.status = st.status;
   r.message = st.message;
   r.iterations = st.iterations;
-  r.duals = st.z;
+  if (allKept) {
+    r.duals = st.z;
+  } else {
+    r.duals = Vector::Zero(kAll);
+    for (size_t i = 0; i < kept.size(); ++i) r.duals[kept[i]] = st.z[static_cast<Index>(i)];
+  }
   r.x = T * y + sub.x0;
   done(r);
   return r;

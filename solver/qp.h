@@ -41,6 +41,11 @@ struct QpOptions {
   // on the one factorization of H (dense H^-1 C^T, variables x rows); above this size the
   // sparse M is factorized at every iteration instead.
   double maxDenseLowRank = 1e8;  // 800 MB of H^-1 C^T at most
+  // At most this many unknowns (after eliminating the equalities): the dense dual active-set
+  // method instead of the interior point (exact infeasibility, no trouble with feasible sets
+  // without interior; the branch-and-bound nodes and small meshes).
+  Index maxDenseActiveSet = 1500;
+  int maxActiveSetIterations = 20000;
 };
 
 enum class QpStatus { Optimal, Infeasible, IterationLimit, NumericalFailure };

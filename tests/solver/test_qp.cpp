@@ -23,8 +23,8 @@ QuadraticProblem diagonalProblem(const Vector& target) {  // min sum (x_i - targ
 }
 
 // Solves the equality-constrained QP with the rows in `active` as equalities (dense KKT).
-bool denseEqualityQp(const Eigen::MatrixXd& Q, const Vector& c, const Eigen::MatrixXd& A, const Vector& b,
-                     Vector& x) {
+bool denseEqualityQp(const Eigen::MatrixXd& Q, const Vector& c, const Eigen::MatrixXd& A,
+                     const Vector& b, Vector& x) {
   const Index n = Q.rows(), m = A.rows();
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + m, n + m);
   K.topLeftCorner(n, n) = Q;
@@ -42,7 +42,8 @@ bool denseEqualityQp(const Eigen::MatrixXd& Q, const Vector& c, const Eigen::Mat
 
 TEST(Elimination, ChainsRedundancyAndContradiction) {
   // x0 = x1 + 2, x1 = 3 x2, and a redundant copy of the first row.
-  const std::vector<LinearRow> rows = {{{{0, 1}, {1, -1}}, 2}, {{{1, 1}, {2, -3}}, 0}, {{{0, 2}, {1, -2}}, 4}};
+  const std::vector<LinearRow> rows = {
+      {{{0, 1}, {1, -1}}, 2}, {{{1, 1}, {2, -3}}, 0}, {{{0, 2}, {1, -2}}, 4}};
   const AffineSubstitution s = eliminateEqualities(3, rows);
   ASSERT_TRUE(s.consistent);
   EXPECT_EQ(s.redundantRows, 1);
@@ -85,7 +86,22 @@ TEST(Qp, InfeasibleIsReported) {
   EXPECT_EQ(solveQp(q).status, QpStatus::Infeasible);
 }
 
-TEST(Qp, RandomConvexQpsMatchBruteForce) {
+// Both inequality methods: the dense active set (small problems, the default) and the interior
+// point (forced by maxDenseActiveSet = 0).
+class QpMethod : public ::testing::TestWithParam<Index> {
+ protected:
+  QpOptions options() const {
+    QpOptions o;
+    o.maxDenseActiveSet = GetParam();
+    return o;
+  }
+};
+std::string methodName(const ::testing::TestParamInfo<Index>& method) {
+  return method.param ? "ActiveSet" : "InteriorPoint";
+}
+INSTANTIATE_TEST_SUITE_P(Methods, QpMethod, ::testing::Values(Index{0}, Index{1500}), methodName);
+
+TEST_P(QpMethod, RandomConvexQpsMatchBruteForce) {
   std::mt19937 rng(12345);
   std::normal_distribution<double> gauss;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -112,7 +128,7 @@ TEST(Qp, RandomConvexQpsMatchBruteForce) {
       row.rhs = g[k];
       p.inequalities.push_back(row);
     }
-    const QpResult r = solveQp(p);
+    const QpResult r = solveQp(p, options());
     ASSERT_EQ(r.status, QpStatus::Optimal) << "trial " << trial << ": " << r.message;
     // Brute force: the optimum solves the equality QP of its active set.
     double best = std::numeric_limits<double>::infinity();
@@ -130,6 +146,57 @@ TEST(Qp, RandomConvexQpsMatchBruteForce) {
       best = std::min(best, 0.5 * x.dot(Q * x) + c.dot(x));
     }
     EXPECT_NEAR(r.objective, best, 1e-7 * (1 + std::fabs(best))) << "trial " << trial;
+  }
+}
+
+// A feasible set without interior (x0 = 1 through two opposite rows, duplicated), dependent
+// rows, and a row the equalities determine: the active set finds the optimum exactly.
+TEST(Qp, ActiveSetHandlesFeasibleSetsWithoutInterior) {
+  QuadraticProblem p = diagonalProblem(Vector::Map(std::vector<double>{3, -1, 0}.data(), 3));
+  p.equalities = {{{{2, 1}}, 0.5}};  // x2 = 0.5
+  p.inequalities = {{{{0, 1}}, 1}, {{{0, -1}}, -1},       {{{0, 2}}, 2},   {{{0, -1}}, -1},
+                    {{{1, 1}}, 0}, {{{0, 1}, {1, 1}}, 1}, {{{2, 1}}, 0.5}, {{{2, -1}}, -0.5}};
+  const QpResult r = solveQp(p);
+  ASSERT_EQ(r.status, QpStatus::Optimal) << r.message;
+  EXPECT_NEAR(r.x[0], 1.0, 1e-12);
+  EXPECT_NEAR(r.x[1], 0.0, 1e-12);
+  EXPECT_NEAR(r.x[2], 0.5, 1e-12);
+  EXPECT_GE(r.minInequalitySlack, -1e-12);
+  ASSERT_EQ(r.duals.size(), static_cast<Index>(p.inequalities.size()));
+  EXPECT_GE(r.duals.minCoeff(), 0.0);
+}
+
+// Infeasible problems come with a Farkas certificate w >= 0 on the rows: G'w = 0 and g'w > 0
+// (so no x satisfies G x >= g). Random feasible rows plus one that contradicts a non-negative
+// combination of three of them.
+TEST(Qp, ActiveSetCertifiesInfeasibility) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Index n = 6;
+    QuadraticProblem p = diagonalProblem(Vector::Zero(n));
+    Eigen::MatrixXd G(9, n);
+    Vector g(9);
+    for (Index k = 0; k < 8; ++k) {
+      for (Index i = 0; i < n; ++i) G(k, i) = gauss(rng);
+      g[k] = -1 - std::fabs(gauss(rng));  // x = 0 satisfies these
+    }
+    // row 8: -(G0 + 2 G3 + G5) x >= -(g0 + 2 g3 + g5) + 1 contradicts rows 0, 3, 5
+    G.row(8) = -(G.row(0) + 2 * G.row(3) + G.row(5));
+    g[8] = -(g[0] + 2 * g[3] + g[5]) + 1;
+    for (Index k = 0; k < 9; ++k) {
+      LinearRow row;
+      for (Index i = 0; i < n; ++i) row.terms.emplace_back(i, G(k, i));
+      row.rhs = g[k];
+      p.inequalities.push_back(row);
+    }
+    const QpResult r = solveQp(p);
+    ASSERT_EQ(r.status, QpStatus::Infeasible) << "trial " << trial << ": " << r.message;
+    ASSERT_EQ(r.duals.size(), 9);
+    EXPECT_GE(r.duals.minCoeff(), -1e-12);
+    const Vector w = r.duals / r.duals.lpNorm<Eigen::Infinity>();
+    EXPECT_LT((G.transpose() * w).lpNorm<Eigen::Infinity>(), 1e-9) << "trial " << trial;
+    EXPECT_GT(g.dot(w), 1e-3) << "trial " << trial;
   }
 }
 
