@@ -140,6 +140,9 @@ Runner addRemeshCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--gap", args->options.miqp.relativeGap, "Stop the search at this relative gap")
       ->capture_default_str();
+  sub->add_option("--stall-nodes", args->options.miqp.stallNodes,
+                  "Stop the search after this many relaxations without a better incumbent")
+      ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")
       ->capture_default_str();
   sub->add_option("--energy", args->energy,
@@ -250,8 +253,8 @@ Runner addRemeshCommand(CLI::App& app) {
                     r.stats.coneQuarterMoves);
       if (r.stats.sharpFeaturesDropped)
         std::printf(
-            "  sharp features dropped: with them the result did not verify or needed a grid "
-            "over 4x finer than asked\n");
+            "  sharp features dropped: they conflicted with the map too often (scan noise), or "
+            "with them the result did not verify or needed a grid over 4x finer than asked\n");
       if (r.stats.scale > 1)
         std::printf(
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "

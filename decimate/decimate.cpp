@@ -30,9 +30,15 @@ struct Lap {
   }
 };
 
-inline Index nxt(Index h) { return h % 3 == 2 ? h - 2 : h + 1; }
-inline Index prv(Index h) { return h % 3 == 0 ? h + 2 : h - 1; }
-inline Index fc(Index h) { return h / 3; }
+inline Index nxt(Index h) {
+  return h % 3 == 2 ? h - 2 : h + 1;
+}
+inline Index prv(Index h) {
+  return h % 3 == 0 ? h + 2 : h - 1;
+}
+inline Index fc(Index h) {
+  return h / 3;
+}
 
 double cornerAngle(const Vec2& p, const Vec2& a, const Vec2& b) {  // angle at p from a to b
   const Vec2 u = a - p, v = b - p;
@@ -57,7 +63,8 @@ struct Work {
   Index stamp = 0;
   DecimateStats& st;
 
-  Work(const RelaxedDomain& r, const DecimateOptions& o, DecimateStats& s) : rel(r), opt(o), st(s) {}
+  Work(const RelaxedDomain& r, const DecimateOptions& o, DecimateStats& s)
+      : rel(r), opt(o), st(s) {}
 
   Index from(Index h) const { return fv[fc(h)][h % 3]; }
   Index to(Index h) const { return fv[fc(h)][(h + 1) % 3]; }
@@ -134,8 +141,10 @@ struct Work {
     curveDirs.clear();
     for (size_t k = 0; k < n; ++k) {
       const Index h = ringA[k], hp = prv(h);
-      if (isFeatureEdge(h)) ++curveEdges, curveDirs.push_back(G[k].inverse()(uv[fc(h)][(h + 1) % 3]));
-      if (boundary && k + 1 == n && isFeatureEdge(hp)) ++curveEdges, curveDirs.push_back(G[k].inverse()(uvAt(hp)));
+      if (isFeatureEdge(h))
+        ++curveEdges, curveDirs.push_back(G[k].inverse()(uv[fc(h)][(h + 1) % 3]));
+      if (boundary && k + 1 == n && isFeatureEdge(hp))
+        ++curveEdges, curveDirs.push_back(G[k].inverse()(uvAt(hp)));
       if (to(h) == b) {
         if (withB < 2) others[withB] = from(hp);
         ++withB, bk = static_cast<Index>(k), bLocal = uv[fc(h)][(h + 1) % 3];
@@ -156,7 +165,8 @@ struct Work {
     // the feature rules: a curve vertex only along its straight curve
     if (curveEdges > 0) {
       if (!opt.collapseAlongFeatures || curveEdges != 2 || !abFeature) return false;
-      const Vec2 d0 = (curveDirs[0] - aStart).normalized(), d1 = (curveDirs[1] - aStart).normalized();
+      const Vec2 d0 = (curveDirs[0] - aStart).normalized(),
+                 d1 = (curveDirs[1] - aStart).normalized();
       const double bend = std::abs(std::atan2(d0.x() * d1.y() - d0.y() * d1.x(), d0.dot(d1)));
       if (kPi - bend > opt.straightCurveTolerance) return false;
     }
@@ -224,9 +234,12 @@ struct Work {
       // face (a, b, c): kept edge b->c = nxt(h), vanishing edge c->a = prv(h);
       // face (a, c, b): kept edge c->b = nxt(h), vanishing edge a->c = h
       Index e2;
-      if (to(h) == b) e2 = prv(h);
-      else if (from(prv(h)) == b) e2 = h;
-      else continue;
+      if (to(h) == b)
+        e2 = prv(h);
+      else if (from(prv(h)) == b)
+        e2 = h;
+      else
+        continue;
       const Index e1 = nxt(h);
       const Index o1 = opp[e1], o2 = opp[e2];
       const char f12 = feat[e1] || feat[e2] || (o1 == kInvalid) || (o2 == kInvalid);
@@ -324,7 +337,9 @@ struct Work {
     const Vec2 mOld0 = barycenter(f0);
     const Index f2 = newFace();
     psi[f2] = psi[f0];
-    auto set = [&](Index e, Index o, const Rigid& t, char fl) { opp[e] = o, tr[e] = t, feat[e] = fl; };
+    auto set = [&](Index e, Index o, const Rigid& t, char fl) {
+      opp[e] = o, tr[e] = t, feat[e] = fl;
+    };
     Index f1 = kInvalid, f3 = kInvalid;
     Index oGa = kInvalid, oGd = kInvalid;
     Rigid tGa, tGd, tG;
@@ -333,7 +348,8 @@ struct Work {
     if (g != kInvalid) {
       f1 = fc(g);
       const Index ga = nxt(g), gd = prv(g);
-      oGa = opp[ga], oGd = opp[gd], tGa = tr[ga], tGd = tr[gd], tG = tr[g], fGa = feat[ga], fGd = feat[gd];
+      oGa = opp[ga], oGd = opp[gd], tGa = tr[ga], tGd = tr[gd], tG = tr[g], fGa = feat[ga],
+      fGd = feat[gd];
       mOld1 = barycenter(f1);
       f3 = newFace();
       psi[f3] = psi[f1];
@@ -391,7 +407,8 @@ struct Work {
       }
     }
     std::sort(cand.begin(), cand.end(), [](const Candidate& x, const Candidate& y) {
-      return x.length < y.length || (x.length == y.length && 3 * x.face + x.corner < 3 * y.face + y.corner);
+      return x.length < y.length ||
+             (x.length == y.length && 3 * x.face + x.corner < 3 * y.face + y.corner);
     });
     bool any = false;
     std::vector<std::array<Index, 2>> pairs(cand.size());
@@ -403,7 +420,8 @@ struct Work {
       const Index f = cand[k].face;
       const int i = cand[k].corner;
       if (!alive[f] || fv[f][i] != pairs[k][0] || fv[f][(i + 1) % 3] != pairs[k][1]) continue;
-      const Index a = cand[k].reversed ? pairs[k][1] : pairs[k][0], b = cand[k].reversed ? pairs[k][0] : pairs[k][1];
+      const Index a = cand[k].reversed ? pairs[k][1] : pairs[k][0],
+                  b = cand[k].reversed ? pairs[k][0] : pairs[k][1];
       if (collapse(a, b)) any = true;
     }
     return any;
@@ -429,18 +447,30 @@ struct Work {
     return any;
   }
 
-  bool isSingular(Index v) const { return v < static_cast<Index>(singularFlag.size()) && singularFlag[v]; }
+  bool isSingular(Index v) const {
+    return v < static_cast<Index>(singularFlag.size()) && singularFlag[v];
+  }
   std::vector<char> singularFlag;
 
+  // Triangles of three cones off the feature curves use criticalAngleDeg; with a feature vertex
+  // the paper's angle (fandisk edge-rel 0.05: with every such edge split, no valid map at any
+  // scale when feature vertices count; with feature cones, 1025 instead of 468 quads).
+  double criticalLimit(Index f) const {
+    const bool cones =
+        singularFlag[fv[f][0]] == 2 && singularFlag[fv[f][1]] == 2 && singularFlag[fv[f][2]] == 2;
+    return (cones ? opt.criticalAngleDeg : opt.featureCriticalAngleDeg) * kPi / 180.0;
+  }
+
   void splitIntegerCritical() {
-    const double limit = opt.criticalAngleDeg * kPi / 180.0;
     for (int pass = 0; pass < 100; ++pass) {
       std::vector<std::pair<double, Index>> crit;
       for (Index f = 0; f < static_cast<Index>(fv.size()); ++f) {
-        if (!alive[f] || !isSingular(fv[f][0]) || !isSingular(fv[f][1]) || !isSingular(fv[f][2])) continue;
+        if (!alive[f] || !isSingular(fv[f][0]) || !isSingular(fv[f][1]) || !isSingular(fv[f][2]))
+          continue;
         for (int i = 0; i < 3; ++i) {  // edge i (corner i -> i+1), opposite corner i+2
           const Vec2 &p = uv[f][(i + 2) % 3], &x = uv[f][i], &y = uv[f][(i + 1) % 3];
-          if (std::abs(cornerAngle(p, x, y)) > limit) crit.push_back({(y - x).norm(), 3 * f + i});
+          if (std::abs(cornerAngle(p, x, y)) >= criticalLimit(f))
+            crit.push_back({(y - x).norm(), 3 * f + i});
         }
       }
       if (crit.empty()) return;
@@ -448,8 +478,9 @@ struct Work {
       bool any = false;
       for (auto& [len, h] : crit) {
         const Index f = fc(h);
-        if (!alive[f] || !isSingular(fv[f][0]) || !isSingular(fv[f][1]) || !isSingular(fv[f][2])) continue;
-        if (std::abs(cornerAngle(uvAt(prv(h)), uvAt(h), uvAt(nxt(h)))) <= limit) continue;
+        if (!alive[f] || !isSingular(fv[f][0]) || !isSingular(fv[f][1]) || !isSingular(fv[f][2]))
+          continue;
+        if (std::abs(cornerAngle(uvAt(prv(h)), uvAt(h), uvAt(nxt(h)))) < criticalLimit(f)) continue;
         if (split(h)) any = true;
       }
       if (!any) return;
@@ -473,7 +504,8 @@ RelaxedDomain buildRelaxedDomain(const ParamMesh& relaxed) {
     d.opposite[h] = o;
     if (o == kInvalid || o < h) continue;
     // corners: h at x0, next(h) at x1; o at x1, next(o) at x0
-    const Vec2 dh = d.uv[Connectivity::next(h)] - d.uv[h], dO = d.uv[o] - d.uv[Connectivity::next(o)];
+    const Vec2 dh = d.uv[Connectivity::next(h)] - d.uv[h],
+               dO = d.uv[o] - d.uv[Connectivity::next(o)];
     int best = 0;
     double bestErr = 1e300;
     for (int r = 0; r < 4; ++r) {
@@ -493,7 +525,8 @@ RelaxedDomain buildRelaxedDomain(const ParamMesh& relaxed) {
 
 DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
                       const std::vector<Index>& featureVertices,
-                      const std::vector<std::array<Index, 2>>& featureEdges, const DecimateOptions& options) {
+                      const std::vector<std::array<Index, 2>>& featureEdges,
+                      const DecimateOptions& options) {
   Lap lap;
   DecimatedMap out;
   out.relaxed = buildRelaxedDomain(relaxed);
@@ -518,10 +551,10 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
   w.mark.assign(V, 0);
   w.singularFlag.assign(V, 0);
   std::vector<char> isCone(V, 0), isFeature(V, 0);
-  for (Index v : cones) w.fixed[v] = 1, isCone[v] = 1, w.singularFlag[v] = 1;
+  for (Index v : cones) w.fixed[v] = 1, isCone[v] = 1, w.singularFlag[v] = 2;
   for (Index v : featureVertices) {
     w.fixed[v] = 1, isFeature[v] = 1;
-    if (options.featureVerticesSingular) w.singularFlag[v] = 1;
+    if (options.featureVerticesSingular) w.singularFlag[v] = 1;  // a cone on a feature too
   }
   for (Index f = 0; f < F; ++f) w.touchFace(f);
   {  // feature halfedges from the vertex pairs
@@ -540,11 +573,13 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
       for (Index v = 0; v < V; ++v)
         if (curve[v]) w.fixed[v] = 1;
   }
-  for (Index v = 0; v < V; ++v) st.cones += isCone[v], st.featureVertices += isFeature[v] && !isCone[v];
+  for (Index v = 0; v < V; ++v)
+    st.cones += isCone[v], st.featureVertices += isFeature[v] && !isCone[v];
   for (Index v = 0; v < V; ++v)
     if (w.vhe[v] == kInvalid) w.fixed[v] = 1;  // unreferenced
-  for (Index f = 0; f < F; ++f) st.relaxedArea += 0.5 * ((w.uv[f][1] - w.uv[f][0]).x() * (w.uv[f][2] - w.uv[f][0]).y() -
-                                                       (w.uv[f][1] - w.uv[f][0]).y() * (w.uv[f][2] - w.uv[f][0]).x());
+  for (Index f = 0; f < F; ++f)
+    st.relaxedArea += 0.5 * ((w.uv[f][1] - w.uv[f][0]).x() * (w.uv[f][2] - w.uv[f][0]).y() -
+                             (w.uv[f][1] - w.uv[f][0]).y() * (w.uv[f][2] - w.uv[f][0]).x());
   lap(st.seconds.setup);
   if (options.collapses) {
     for (int round = 0; round < options.maxRounds; ++round) {
@@ -600,7 +635,8 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
   }
   out.mesh.mesh.positions.resize(out.inputVertex.size());
   for (size_t v = 0; v < out.inputVertex.size(); ++v)
-    if (out.inputVertex[v] != kInvalid) out.mesh.mesh.positions[v] = rel.positions[out.inputVertex[v]];
+    if (out.inputVertex[v] != kInvalid)
+      out.mesh.mesh.positions[v] = rel.positions[out.inputVertex[v]];
   // split vertices: their position on the input surface through the map back
   for (Index f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) {
@@ -620,7 +656,8 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
   return out;
 }
 
-DecimatedMap decimate(const param::RelaxedMap& relaxed, const Connectivity& conn, const field::FeatureGraph& features,
+DecimatedMap decimate(const param::RelaxedMap& relaxed, const Connectivity& conn,
+                      const field::FeatureGraph& features,
                       const field::Singularities& singularities, const DecimateOptions& options) {
   std::vector<Index> cones, fvs = singularities.featureVertices;
   for (const auto& c : singularities.cones) cones.push_back(c.vertex);

@@ -21,7 +21,7 @@
 //    a straight segment inside the operation's flat neighbourhood; it is followed by a straight
 //    walk over M_relaxed, composing the transitions of the edges crossed (paper Sec. 3.2).
 //  - Integer-critical edges: afterwards every edge of a triangle with three singular vertices
-//    whose opposite angle exceeds 110 degrees is split at its midpoint, longest first.
+//    whose opposite angle exceeds criticalAngleDeg is split at its midpoint, longest first.
 #pragma once
 #include <array>
 #include <vector>
@@ -61,7 +61,12 @@ struct DecimateOptions {
   int maxRounds = 200;               // collapse + flip rounds
   Index maxCollapses = -1;           // stop after this many collapses (-1: no limit; for tests)
   bool splitIntegerCritical = true;  // Sec. 3.2 "Splitting Integer-critical Edges"
-  double criticalAngleDeg = 110.0;
+  // The paper splits the edges opposite angles above 110 degrees. Any triangle with three
+  // cones (off the feature curves) is fully determined once they are rounded, and many such triangles make
+  // rounding infeasible for a depth-first search (botijo edge-rel 0.05: no valid map at the
+  // requested size with 110, one within 1 s with 0). 0: one edge of every such triangle.
+  double criticalAngleDeg = 0.0;
+  double featureCriticalAngleDeg = 110.0;  // triangles with a feature vertex (the paper's)
   // Singular vertices for integer-critical triangles: cones, and (true) feature vertices too,
   // since both are snapped to integer points.
   bool featureVerticesSingular = true;

@@ -283,9 +283,14 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   std::vector<Node> stack{{{}, out.rootBound}};
   bool firstNode = true;
   const Index nodes0 = st.nodes;
+  Index nodesAtIncumbent = st.nodes;
   while (opt.search && !stack.empty()) {
     if (st.nodes - nodes0 >= nodeBudget) {
       out.stop = "node_limit";
+      break;
+    }
+    if (best.valid && st.nodes - nodesAtIncumbent >= opt.stallNodes) {
+      out.stop = "stall";
       break;
     }
     if (secondsSince(t0) > timeBudget) {
@@ -343,6 +348,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
       if (cand.valid && (!best.valid || cand.objective < best.objective)) {
         best = cand;
         ++st.incumbents;
+        nodesAtIncumbent = st.nodes;
         if (st.firstIncumbentSeconds < 0) st.firstIncumbentSeconds = secondsSince(tStart);
       }
       continue;

@@ -26,7 +26,11 @@ struct MiqpOptions {
   double timeLimit = 30;        // seconds for the search after the first incumbent at scale 1
   Index nodeLimit = 1000;       // QP relaxations solved by the search at the requested size
   Index scaledNodeLimit = 100;  // ... and at each larger scale of the primal heuristic
-  double relativeGap = 0.02;    // stop when (incumbent - bound) / incumbent is below this
+  // Stop once this many relaxations since the last better incumbent found none (the gap is
+  // still reported): the depth-first search rarely improves late (botijo edge-rel 0.05: its
+  // one incumbent after 1 s, then 1000 nodes and 15 s without a better one).
+  Index stallNodes = 200;
+  double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together
   double batchMaxDistance = 0.3;  // ... those at most this far from an integer
@@ -50,7 +54,7 @@ struct MiqpStats {
   double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
   int scaleSteps = 0;         // 2^(k/2) is the scale of the result (1 = the requested size)
-  std::string stop = "none";  // optimal | gap | node_limit | time_limit | heuristic
+  std::string stop = "none";  // optimal | gap | node_limit | time_limit | stall | heuristic
 };
 
 struct IntegerGridMap {

@@ -112,6 +112,13 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
                                               solver::toString(relaxed.status) + ", " +
                                               std::to_string(relaxed.flips.faces.size()) +
                                               " flipped triangles: " + relaxed.message);
+  // The sharp lines conflicted too often to be creases (scan noise): they were released from
+  // the map, but their vertices would still be integer points of the search. The run without
+  // sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent 98 s here.
+  if (relaxed.problem.sharpLinesReleased && opt.dropFeaturesOnFailure &&
+      opt.features.detectSharpEdges)
+    throw Error(ErrorCode::SolverFailure,
+                "the sharp edges conflict with the map too often to be kept (scan noise)");
   st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
   st.relaxedOrientationRows = static_cast<Index>(relaxed.orientationRows.size());
   if (!relaxed.problem.faceEdgeLength.empty()) {

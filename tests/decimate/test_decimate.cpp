@@ -42,7 +42,8 @@ void expectValid(const Case& c, const std::string& name) {
   const auto& st = d.stats;
   EXPECT_EQ(c.r.flips.flipped + c.r.flips.degenerate, 0);
   for (Index f = 0; f < d.numFaces(); ++f)
-    EXPECT_GT(orient2d(d.mesh.uv[3 * f], d.mesh.uv[3 * f + 1], d.mesh.uv[3 * f + 2]), 0) << name << " face " << f;
+    EXPECT_GT(orient2d(d.mesh.uv[3 * f], d.mesh.uv[3 * f + 1], d.mesh.uv[3 * f + 2]), 0)
+        << name << " face " << f;
   EXPECT_EQ(st.flippedOrDegenerate, 0);
   EXPECT_NEAR(st.decimatedArea, st.relaxedArea, 1e-9 * std::abs(st.relaxedArea)) << name;
   EXPECT_EQ(st.walkFailures, 0) << name;
@@ -71,7 +72,8 @@ void expectValid(const Case& c, const std::string& name) {
     const auto& fv = d.mesh.mesh.faces[f];
     if (!(d.singular[fv[0]] && d.singular[fv[1]] && d.singular[fv[2]])) continue;
     for (int i = 0; i < 3; ++i)
-      EXPECT_LE(cornerAngle(d.mesh.uv[3 * f + i], d.mesh.uv[3 * f + (i + 1) % 3], d.mesh.uv[3 * f + (i + 2) % 3]),
+      EXPECT_LE(cornerAngle(d.mesh.uv[3 * f + i], d.mesh.uv[3 * f + (i + 1) % 3],
+                            d.mesh.uv[3 * f + (i + 2) % 3]),
                 110 * kPi / 180 + 1e-12);
   }
   // the exact checker of stage 9 agrees
@@ -97,11 +99,13 @@ void expectRoundTrip(const Case& c, const std::string& name) {
     const decimate::MinusPoint q = decimate::locateInMinus(d, ov, p.face, p.bary);
     if (!q.ok) {
       ++failures;
-      ADD_FAILURE() << name << " face " << f << " -> relaxed " << p.face << " seed " << ov.seed[p.face].minusFace
-                    << " best face " << q.face << " bary " << q.bary.transpose() << " chart " << d.chart[f].relaxedFace;
+      ADD_FAILURE() << name << " face " << f << " -> relaxed " << p.face << " seed "
+                    << ov.seed[p.face].minusFace << " best face " << q.face << " bary "
+                    << q.bary.transpose() << " chart " << d.chart[f].relaxedFace;
       continue;
     }
-    const Vec2 target = b[0] * d.mesh.uv[3 * f] + b[1] * d.mesh.uv[3 * f + 1] + b[2] * d.mesh.uv[3 * f + 2];
+    const Vec2 target =
+        b[0] * d.mesh.uv[3 * f] + b[1] * d.mesh.uv[3 * f + 1] + b[2] * d.mesh.uv[3 * f + 2];
     const double err = (q.uv - target).norm();
     maxError = std::max(maxError, err);
     if (q.face != f || err > 1e-9 * (1 + target.norm())) ++failures;
@@ -122,14 +126,16 @@ void expectRoundTrip(const Case& c, const std::string& name) {
     }
     const decimate::RelaxedPoint p = decimate::locateOnInput(d, q.face, q.bary);
     const auto& fv = rd.faces[t];
-    const Vec3 x = b[0] * rd.positions[fv[0]] + b[1] * rd.positions[fv[1]] + b[2] * rd.positions[fv[2]];
+    const Vec3 x =
+        b[0] * rd.positions[fv[0]] + b[1] * rd.positions[fv[1]] + b[2] * rd.positions[fv[2]];
     const double err = (p.position - x).norm();
     maxInputError = std::max(maxInputError, err);
     inputFailures += !p.ok || p.face != t || err > 1e-9 * (1 + x.norm());
   }
   EXPECT_EQ(inputFailures, 0) << name;
-  std::printf("[round trip] %s: 2000 input points to M_- and back, max position error %.3g, %d failures\n",
-              name.c_str(), maxInputError, inputFailures);
+  std::printf(
+      "[round trip] %s: 2000 input points to M_- and back, max position error %.3g, %d failures\n",
+      name.c_str(), maxInputError, inputFailures);
   // every input vertex: located in M_-, and back on the input at its position
   const double diag = boundingBoxDiagonal(c.f.mesh.positions);
   double maxPosError = 0;
@@ -141,16 +147,20 @@ void expectRoundTrip(const Case& c, const std::string& name) {
     maxPosError = std::max(maxPosError, err);
     EXPECT_LT(err, 1e-6 * diag) << name << " vertex " << v;
   }
-  std::printf("[round trip] %s: 2000 points, max uv error %.3g, %d failures; %d/%d input vertices located, max "
-              "position error %.3g (diag %.3g); M_- %d faces\n",
-              name.c_str(), maxError, failures, static_cast<int>(c.f.mesh.numVertices() - ov.unlocatedVertices),
-              static_cast<int>(c.f.mesh.numVertices()), maxPosError, diag, static_cast<int>(d.numFaces()));
+  std::printf(
+      "[round trip] %s: 2000 points, max uv error %.3g, %d failures; %d/%d input vertices located, "
+      "max "
+      "position error %.3g (diag %.3g); M_- %d faces\n",
+      name.c_str(), maxError, failures,
+      static_cast<int>(c.f.mesh.numVertices() - ov.unlocatedVertices),
+      static_cast<int>(c.f.mesh.numVertices()), maxPosError, diag, static_cast<int>(d.numFaces()));
 }
 
 }  // namespace
 
 TEST(Decimate, BuiltInMeshesGetFewVertices) {
-  for (const std::string name : {"sphere", "torus", "genus3", "cube", "disk", "cylinder", "random-sphere"}) {
+  for (const std::string name :
+       {"sphere", "torus", "genus3", "cube", "disk", "cylinder", "random-sphere"}) {
     SCOPED_TRACE(name);
     if (name == "random-sphere") continue;
     const Case c = run(name, 0.1);
@@ -188,26 +198,40 @@ TEST(Decimate, WithoutCollapsesTheMapIsTheIdentity) {
 }
 
 TEST(Decimate, IntegerCriticalSplitsSeparateSingularVertices) {
-  // cube: 8 corner cones and feature curves; with splits no critical triangle is left
+  // Critical: a triangle of three cones (any angles: rounding the cones would fix it), or of
+  // three singular vertices with a feature vertex and an angle over 110 degrees (the paper's
+  // rule). After the splits none is left, and each split removed at least one.
   decimate::DecimateOptions noSplit;
   noSplit.splitIntegerCritical = false;
+  auto criticalTriangles = [](const decimate::DecimatedMap& d) {
+    Index critical = 0;
+    for (Index f = 0; f < d.numFaces(); ++f) {
+      const auto& fv = d.mesh.mesh.faces[f];
+      if (!(d.singular[fv[0]] && d.singular[fv[1]] && d.singular[fv[2]])) continue;
+      bool wide = false;
+      for (int i = 0; i < 3; ++i)
+        wide |= cornerAngle(d.mesh.uv[3 * f + i], d.mesh.uv[3 * f + (i + 1) % 3],
+                            d.mesh.uv[3 * f + (i + 2) % 3]) > 110 * kPi / 180;
+      bool cones = true;  // three cones off the feature curves
+      for (int i = 0; i < 3; ++i) cones &= d.cone[fv[i]] && !d.feature[fv[i]];
+      critical += wide || cones;
+    }
+    return critical;
+  };
+  Index total = 0;
   for (const std::string name : {"sphere", "genus3", "cube"}) {
     const Case a = run(name, 0.1, noSplit), b = run(name, 0.1);
-    Index critical = 0;
-    for (Index f = 0; f < a.d.numFaces(); ++f) {
-      const auto& fv = a.d.mesh.mesh.faces[f];
-      if (!(a.d.singular[fv[0]] && a.d.singular[fv[1]] && a.d.singular[fv[2]])) continue;
-      for (int i = 0; i < 3; ++i)
-        critical += cornerAngle(a.d.mesh.uv[3 * f + i], a.d.mesh.uv[3 * f + (i + 1) % 3],
-                                a.d.mesh.uv[3 * f + (i + 2) % 3]) > 110 * kPi / 180;
-    }
+    const Index critical = criticalTriangles(a.d);
+    total += critical;
     EXPECT_EQ(b.d.numVertices(), a.d.numVertices() + b.d.stats.integerCriticalSplits) << name;
     EXPECT_LE(b.d.stats.integerCriticalSplits, critical) << name;
+    EXPECT_EQ(criticalTriangles(b.d), 0) << name;
     if (critical > 0) {
       EXPECT_GT(b.d.stats.integerCriticalSplits, 0) << name;
     }
     expectValid(b, name);
   }
+  EXPECT_GT(total, 0);
 }
 
 TEST(Decimate, BothSidesOfEveryEdgeLocateTheSamePoint) {
@@ -225,7 +249,8 @@ TEST(Decimate, BothSidesOfEveryEdgeLocateTheSamePoint) {
         Vec3 b = Vec3::Zero(), b2 = Vec3::Zero();
         b[h % 3] = 1 - s, b[(h + 1) % 3] = s;
         b2[g % 3] = s, b2[(g + 1) % 3] = 1 - s;
-        const auto p = decimate::locateOnInput(d, h / 3, b), q = decimate::locateOnInput(d, g / 3, b2);
+        const auto p = decimate::locateOnInput(d, h / 3, b),
+                   q = decimate::locateOnInput(d, g / 3, b2);
         EXPECT_TRUE(p.ok && q.ok);
         bad += (p.position - q.position).norm() > 1e-9 * diag;
       }
