@@ -149,7 +149,27 @@ struct IpmState {
   int iterations = 0;
   QpStatus status = QpStatus::IterationLimit;
   std::string message;
+  // The iterate with the smallest residual measure so far: late in a degenerate problem the
+  // barrier weights z/s overflow and the iteration can diverge after it had (nearly)
+  // converged (Input_wheel --layout: residuals 1e-10 at iteration 18, NaN at 21).
+  // The measure takes the dual residual relative to its first value (there scaleD = 1 + |h|
+  // can be 1e5 times smaller than H y).
+  double bestMeasure = std::numeric_limits<double>::infinity();
+  double firstDualResidual = -1;
+  Vector bestX, bestS, bestZ;
 };
+
+// On a failure or the iteration limit: back to the best iterate, accepted as optimal if its
+// residuals are within the acceptable tolerance (the exact checks after the solve decide).
+void restoreBest(IpmState& st, Vector& x, const QpOptions& opt) {
+  if (st.status == QpStatus::Optimal || st.status == QpStatus::Infeasible || st.bestX.size() == 0)
+    return;
+  x = st.bestX, st.s = st.bestS, st.z = st.bestZ;
+  if (st.bestMeasure <= opt.acceptableTolerance) {
+    st.status = QpStatus::Optimal;
+    st.message = "converged to the acceptable tolerance";
+  }
+}
 
 double stepTo(const Vector& x, const Vector& dx, double tau) {
   return std::min(1.0, tau * maxStep(x, dx));
@@ -157,8 +177,15 @@ double stepTo(const Vector& x, const Vector& dx, double tau) {
 
 // Whether the iteration ends at this iterate: converged (dual residual norm rdNorm, primal
 // residual rp and complementarity mu within tolerance) or unbounded duals (no interior point).
-bool stops(IpmState& st, double rdNorm, const Vector& rp, double mu, const QpOptions& opt,
-           double scaleD, double scaleP) {
+bool stops(IpmState& st, const Vector& x, double rdNorm, const Vector& rp, double mu,
+           const QpOptions& opt, double scaleD, double scaleP) {
+  if (st.firstDualResidual < 0) st.firstDualResidual = rdNorm;
+  const double measure = std::max({rdNorm / std::max(scaleD, st.firstDualResidual),
+                                   rp.lpNorm<Eigen::Infinity>() / scaleP, std::max(0.0, mu)});
+  if (std::isfinite(measure) && measure < st.bestMeasure) {
+    st.bestMeasure = measure;
+    st.bestX = x, st.bestS = st.s, st.bestZ = st.z;
+  }
   if (rdNorm <= opt.tolerance * scaleD && rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP &&
       mu <= opt.tolerance) {
     st.status = QpStatus::Optimal;
@@ -219,7 +246,7 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
     const Vector g = z - a;  // dy = Z (g + dz)
     const Vector rp = K * a - s - b;
     const double mu = s.dot(z) / m;
-    if (stops(st, (Ct * g).lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
+    if (stops(st, a, (Ct * g).lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     // Dependent rows make K singular; once s/z underflows against K the system is semidefinite:
     // a growing diagonal shift only damps the step (the residuals decide convergence).
     Eigen::MatrixXd D = K;
@@ -263,7 +290,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
     const Vector rd = H * y + h - Ct * z;
     const Vector rp = C * y - s - d;
     const double mu = s.dot(z) / m;
-    if (stops(st, rd.lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
+    if (stops(st, y, rd.lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     const Vector w = z.cwiseQuotient(s);
     SparseMatrix M = H + Ct * w.asDiagonal() * C;
     if (M.nonZeros() != patternNnz) chol.analyzePattern(M), patternNnz = M.nonZeros();
@@ -413,11 +440,13 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     const Eigen::MatrixXd K = C * Z;
     Vector a;
     interiorPointInSpan(K, d - C * y, SparseMatrix(C.transpose()), opt, scaleD, scaleP, a, st);
+    restoreBest(st, a, opt);
     y += Z * a;
     session.cachedRows = rows;
     session.cachedZ = std::move(Z);
   } else {
     interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
+    restoreBest(st, y, opt);
   }
   r.status = st.status;
   r.message = st.message;

@@ -34,7 +34,10 @@ struct QuadraticProblem {
 };
 
 struct QpOptions {
-  double tolerance = 1e-10;       // relative residual / complementarity target of the IPM
+  double tolerance = 1e-10;  // relative residual / complementarity target of the IPM
+  // When the interior point fails or stops at its limit, its best iterate is still accepted
+  // with residuals below this.
+  double acceptableTolerance = 1e-7;
   int maxIterations = 200;        // interior-point iterations
   double pivotTolerance = 1e-12;  // elimination: coefficients below this times the row max are zero
   // Interior point with few inequalities: M = H + C^T W C is inverted by the Woodbury identity
