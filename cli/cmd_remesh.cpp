@@ -102,7 +102,8 @@ Runner addRemeshCommand(CLI::App& app) {
     std::string input, output, report, sizing, field, featureFile, writeMap, ablation, inspectOn;
     std::string energy = "auto";
     bool json = false, quiet = false, verbose = false, layout = false, noFeatures = false,
-         features = false, keepInvalid = false, keepFeatures = false, refine = false;
+         keepNoisy = false, features = false, keepInvalid = false, keepFeatures = false,
+         refine = false;
     double edge = 0, edgeRel = 0.025, quads = 0, alpha = 0.5, timeLimit = 30;
     remesh::RemeshOptions options;
     Args() { options.features.minSharpComponentEdges = 8; }  // isolated creases are scan noise
@@ -123,6 +124,9 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_flag("--features", args->features, "Detect sharp edges (default)");
   sub->add_flag("--no-features", args->noFeatures,
                 "No sharp-edge detection (boundaries stay aligned)");
+  sub->add_flag("--keep-noisy-features", args->keepNoisy,
+                "Search with the sharp edges first even when they conflict with the map too "
+                "often to be creases (by default such edges only guide the field)");
   sub->add_option("--feature-angle", args->options.features.featureAngleDeg,
                   "Dihedral angle (degrees) of sharp edges")
       ->capture_default_str();
@@ -183,6 +187,7 @@ Runner addRemeshCommand(CLI::App& app) {
       o.inspectionSurface = &inspection;
     }
     if (args->noFeatures) o.features.detectSharpEdges = false;
+    if (args->keepNoisy) o.skipNoisySharpEdges = false;
     o.sizing.edgeRel = args->layout ? 0.2 : args->edgeRel;
     if (args->layout && args->alpha == 0.5) args->alpha = 0.1;
     o.sizing.edgeLength = args->edge;

@@ -17,6 +17,9 @@
 namespace rmiq::remesh {
 namespace {
 
+constexpr const char* kNoisySharpEdges =
+    "the sharp edges conflict with the map too often to be kept (scan noise)";
+
 class Timer {
  public:
   Timer(RemeshStats& stats, const RemeshOptions& opt) : stats_(stats), opt_(opt) {}
@@ -115,10 +118,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   // The sharp lines conflicted too often to be creases (scan noise): they were released from
   // the map, but their vertices would still be integer points of the search. The run without
   // sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent 98 s here.
-  if (relaxed.problem.sharpLinesReleased && opt.dropFeaturesOnFailure &&
+  if (relaxed.problem.sharpLinesReleased && opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
       opt.features.detectSharpEdges)
-    throw Error(ErrorCode::SolverFailure,
-                "the sharp edges conflict with the map too often to be kept (scan noise)");
+    throw Error(ErrorCode::SolverFailure, kNoisySharpEdges);
   st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
   st.relaxedOrientationRows = static_cast<Index>(relaxed.orientationRows.size());
   if (!relaxed.problem.faceEdgeLength.empty()) {
@@ -290,6 +292,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
   std::string first;
   RemeshResult withFeatures;
+  bool noisy = false;  // the first run stopped at the noise test (skipNoisySharpEdges)
   try {
     withFeatures = remeshOnce(mesh, opt);
     RemeshResult& r = withFeatures;
@@ -308,6 +311,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
         (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
       throw;
     first = e.what();
+    noisy = first.find(kNoisySharpEdges) != std::string::npos;
   }
   // Sharp edges the map could not keep on iso-lines leave quads folded across the crease, and
   // feature corners closer than a grid unit leave no valid rounding: without the detected
@@ -315,11 +319,24 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshOptions o = opt;
   o.features.detectSharpEdges = false;
   RemeshResult r;
+  std::string without;
   try {
     r = remeshOnce(mesh, o);
-  } catch (const Error&) {
+    without = r.valid ? "" : r.message;
+  } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
-    throw;
+    if (!noisy) throw;
+    without = e.what();
+  }
+  if (noisy && !r.valid) {
+    // Without the noisy sharp edges no valid map was found: with them after all (plane_holes
+    // edge-rel 0.05 is valid only so).
+    RemeshOptions keep = opt;
+    keep.skipNoisySharpEdges = false;
+    RemeshResult k = remeshOnce(mesh, keep);
+    if (k.valid) return k;
+    if (!k.message.empty()) k.message += " (also without sharp features: " + without + ")";
+    return k;
   }
   if (withFeatures.valid && (!r.valid || r.quads.numFaces() >= withFeatures.quads.numFaces()))
     return withFeatures;

@@ -76,6 +76,10 @@ struct RemeshOptions {
   // ... and also when the result with them needed a grid more than this many times finer
   // than requested (then the coarser valid result of the two is returned).
   double maxScaleWithFeatures = 4.0;
+  // When the relaxed stage released the sharp lines as noise, go straight to the run without
+  // sharp edges (their vertices would only be extra integer points); if that run fails, the
+  // run with them follows after all.
+  bool skipNoisySharpEdges = true;
   // Inspection surface (paper Fig. 7: "the quad mesh is mapped back onto the sphere to better
   // inspect the result"): a mesh with the SAME faces (vertex indices) as the input but other
   // vertex positions. When given, stages 1-7 still run on the input, and stages 8-9 use it:

@@ -156,6 +156,7 @@ struct IpmState {
   // can be 1e5 times smaller than H y).
   double bestMeasure = std::numeric_limits<double>::infinity();
   double firstDualResidual = -1;
+  int bestIteration = 0;  // the last iteration that halved the best measure
   Vector bestX, bestS, bestZ;
 };
 
@@ -183,15 +184,29 @@ bool stops(IpmState& st, const Vector& x, double rdNorm, const Vector& rp, doubl
   const double measure = std::max({rdNorm / std::max(scaleD, st.firstDualResidual),
                                    rp.lpNorm<Eigen::Infinity>() / scaleP, std::max(0.0, mu)});
   if (std::isfinite(measure) && measure < st.bestMeasure) {
+    if (measure < 0.5 * st.bestMeasure) st.bestIteration = st.iterations;
     st.bestMeasure = measure;
     st.bestX = x, st.bestS = st.s, st.bestZ = st.z;
   }
-  if (rdNorm <= opt.tolerance * scaleD && rp.lpNorm<Eigen::Infinity>() <= opt.tolerance * scaleP &&
-      mu <= opt.tolerance) {
+  // Converged: the same measure (the dual residual relative to 1 + |h| alone kept degenerate
+  // separator problems at the 200-iteration limit with residuals of 1e-10).
+  if (measure <= opt.tolerance) {
     st.status = QpStatus::Optimal;
     return true;
   }
+  // Stalled (no halving of the measure for 15 iterations) within the acceptable tolerance:
+  // degenerate separator problems otherwise ran to the 200-iteration limit at 3e-9.
+  if (st.iterations - st.bestIteration > 15 && st.bestMeasure <= opt.acceptableTolerance) {
+    st.status = QpStatus::IterationLimit;
+    return true;
+  }
   if (!(st.z.lpNorm<Eigen::Infinity>() < 1e14)) {
+    // Unbounded multipliers: no interior point, unless the iteration had converged to the
+    // acceptable tolerance before (a feasible set without interior; restoreBest takes it).
+    if (st.bestMeasure <= opt.acceptableTolerance) {
+      st.status = QpStatus::IterationLimit;
+      return true;
+    }
     st.status = QpStatus::Infeasible;
     st.message = "the inequality constraints have no feasible point";
     return true;

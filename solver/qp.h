@@ -47,7 +47,7 @@ struct QpOptions {
   // At most this many unknowns (after eliminating the equalities): the dense dual active-set
   // method instead of the interior point (exact infeasibility, no trouble with feasible sets
   // without interior; the branch-and-bound nodes and small meshes).
-  Index maxDenseActiveSet = 1500;
+  Index maxDenseActiveSet = 600;
   int maxActiveSetIterations = 20000;
 };
 
