@@ -150,18 +150,19 @@ TEST_P(QpMethod, RandomConvexQpsMatchBruteForce) {
 }
 
 // A feasible set without interior (x0 = 1 through two opposite rows, duplicated), dependent
-// rows, and a row the equalities determine: the active set finds the optimum exactly.
-TEST(Qp, ActiveSetHandlesFeasibleSetsWithoutInterior) {
+// rows, and a row the equalities determine: the active set finds the optimum exactly, the
+// interior point to its acceptable tolerance (it used to diverge on such sets).
+TEST_P(QpMethod, FeasibleSetsWithoutInterior) {
   QuadraticProblem p = diagonalProblem(Vector::Map(std::vector<double>{3, -1, 0}.data(), 3));
   p.equalities = {{{{2, 1}}, 0.5}};  // x2 = 0.5
   p.inequalities = {{{{0, 1}}, 1}, {{{0, -1}}, -1},       {{{0, 2}}, 2},   {{{0, -1}}, -1},
                     {{{1, 1}}, 0}, {{{0, 1}, {1, 1}}, 1}, {{{2, 1}}, 0.5}, {{{2, -1}}, -0.5}};
-  const QpResult r = solveQp(p);
+  const QpResult r = solveQp(p, options());
   ASSERT_EQ(r.status, QpStatus::Optimal) << r.message;
-  EXPECT_NEAR(r.x[0], 1.0, 1e-12);
-  EXPECT_NEAR(r.x[1], 0.0, 1e-12);
-  EXPECT_NEAR(r.x[2], 0.5, 1e-12);
-  EXPECT_GE(r.minInequalitySlack, -1e-12);
+  EXPECT_NEAR(r.x[0], 1.0, 1e-6);
+  EXPECT_NEAR(r.x[1], 0.0, 1e-6);
+  EXPECT_NEAR(r.x[2], 0.5, 1e-6);
+  EXPECT_GE(r.minInequalitySlack, -1e-6);
   ASSERT_EQ(r.duals.size(), static_cast<Index>(p.inequalities.size()));
   EXPECT_GE(r.duals.minCoeff(), 0.0);
 }
