@@ -403,42 +403,32 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     const Vec2 *c = &minus.mesh.uv[3 * f], e1 = c[1] - c[0], e2 = c[2] - c[0];
     area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
   }
-  for (int k = 0; k <= 2 * opt.maxScaleDoublings; ++k) {
+  // The ladder: s = 2^(k/2). After scale 1 it doubles (k += 2) until a valid map, then tries
+  // the half step below that (k - 1) once: at most two more attempts than a sqrt 2 ladder
+  // that would stop at the same scale, and half the attempts on the way up. Past 3 x the time
+  // limit the attempts are rounding only (no search, no progressive rounding): the heuristic
+  // keeps climbing instead of giving up, since for s large enough rounding is valid.
+  auto attempt = [&](int k, bool cheap) {
     GridProblemOptions po = opt.problem;
     po.scale = opt.problem.scale * std::pow(2.0, 0.5 * k);
-    if (area * po.scale * po.scale > opt.maxQuads) {
-      out.message += (out.message.empty() ? "" : "; ") +
-                     std::string("a valid map would need more than ") +
-                     std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
-                     std::to_string(po.scale) + ")";
-      break;
-    }
-    if (k > 0 && secondsSince(t0) > 3 * opt.timeLimit) {
-      out.message += (out.message.empty() ? "" : "; ") +
-                     std::string("time limit of the primal heuristic at scale ") +
-                     std::to_string(po.scale);
-      break;
-    }
     GridProblem g = buildGridProblem(minus, po);
     if (k == 0) {
       st.integerVariables = static_cast<Index>(g.integerVariables.size());
       st.orientationRows = static_cast<Index>(g.orientationRows.size());
     }
-    const Index nodes = k == 0 ? opt.nodeLimit : opt.scaledNodeLimit;
-    const double time = k == 0 ? opt.timeLimit : std::max(1.0, 0.1 * opt.timeLimit);
+    const Index nodes = k == 0 ? opt.nodeLimit : cheap ? 0 : opt.scaledNodeLimit;
+    const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
     SearchResult r = search(g, sep, opt, nodes, time, st, t0);
     if (opt.log) {
       char line[200];
-      std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far", po.scale,
+      std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far%s", po.scale,
                     r.stop.c_str(), r.best.valid ? "valid" : "no valid map", secondsSince(t0),
-                    static_cast<int>(st.nodes));
+                    static_cast<int>(st.nodes), cheap ? " (rounding only)" : "");
       opt.log(line);
     }
     if (k == 0) st.rootBound = r.rootBound;
-    if (!r.best.valid) {
-      if (k == 0) out.message = r.message;
-      continue;
-    }
+    if (k == 0 && !r.best.valid) out.message = r.message;
+    if (!r.best.valid) return false;
     st.scaleSteps = k;
     st.stop = k == 0 ? r.stop : "heuristic";
     out.objective = r.best.objective;
@@ -446,7 +436,38 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     out.x = r.best.x;
     out.problem = std::move(g);
     out.valid = true;
-    break;
+    return true;
+  };
+  auto tooLarge = [&](int k) {
+    const double s = opt.problem.scale * std::pow(2.0, 0.5 * k);
+    return area * s * s > opt.maxQuads;
+  };
+  int failedBelow = 0;  // the largest k known to fail
+  for (int k = 0; k <= 2 * opt.maxScaleDoublings; k += 2) {
+    if (tooLarge(k)) {
+      out.message += (out.message.empty() ? "" : "; ") +
+                     std::string("a valid map would need more than ") +
+                     std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
+                     std::to_string(opt.problem.scale * std::pow(2.0, 0.5 * k)) + ")";
+      break;
+    }
+    const bool cheap = k > 0 && secondsSince(t0) > 3 * opt.timeLimit;
+    if (attempt(k, cheap)) {
+      // One half step back down, when it has not failed already and time is left.
+      if (k - 1 > failedBelow && secondsSince(t0) <= 3 * opt.timeLimit) {
+        IntegerGridMap keep = std::move(out);
+        out = IntegerGridMap{};
+        out.stats = keep.stats;
+        if (!attempt(k - 1, false)) {
+          MiqpStats stats = out.stats;
+          out = std::move(keep);
+          out.stats = stats;
+          out.stats.scaleSteps = k, out.stats.stop = k == 0 ? out.stats.stop : "heuristic";
+        }
+      }
+      break;
+    }
+    failedBelow = k;
   }
   if (out.valid) {
     out.cornerUV = out.problem.cornerUV(out.x);

@@ -8,9 +8,10 @@
 //
 // A primal heuristic guarantees an incumbent: the problem scaled by s (the domain s times
 // larger in grid units, i.e. s^2 times more quads) is rounded and re-solved, for
-// s = 1, sqrt 2, 2, ... until the rounded map is valid. For s large enough rounding moves each
-// integer by at most 1/2 while every triangle is s times larger, so this terminates. The
-// result is never an invalid map: it is the best incumbent found, with its gap to the bound.
+// s = 1, 2, 4, ... until the rounded map is valid, then once at s / sqrt 2. For s large enough
+// rounding moves each integer by at most 1/2 while every triangle is s times larger, so this
+// terminates. The result is never an invalid map: it is the best incumbent found, with its gap to
+// the bound.
 #pragma once
 #include <functional>
 #include <string>
