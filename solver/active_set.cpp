@@ -80,16 +80,16 @@ struct WorkingSet {
 
 }  // namespace
 
-ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& L, const Vector& yFree,
+ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& J0, const Vector& yFree,
                                     const RowMatrix& C, const Vector& d, double tolerance,
                                     int maxIterations) {
-  const Index n = L.rows(), m = C.rows();
+  const Index n = J0.rows(), m = C.rows();
   ActiveSetResult out;
   out.duals = Vector::Zero(m);
   Vector norm(m);
   for (Index i = 0; i < m; ++i) norm[i] = C.row(i).norm();
   WorkingSet ws;
-  ws.J = L.transpose().triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(n, n));
+  ws.J = J0;
   ws.R = Eigen::MatrixXd::Zero(n, n);
   std::vector<Index> active;  // rows of the working set, in the order of R's columns
   Vector u;                   // their multipliers (for the normalized rows)

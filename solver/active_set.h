@@ -24,9 +24,10 @@ struct ActiveSetResult {
   std::string message;
 };
 
-// `L`: lower Cholesky factor of H (H = L L'); `yFree` = -H^-1 h; `C` by rows (non-zero rows). A row
+// `J0` = L^-T for the Cholesky factor of H = L L' (computed once per Hessian); `yFree` = -H^-1 h;
+// `C` by rows (non-zero rows). A row
 // is violated when (C y - d)_i < -tolerance * (1 + |d_i|) after normalizing it to unit length.
-ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& L, const Vector& yFree,
+ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& J0, const Vector& yFree,
                                     const Eigen::SparseMatrix<double, Eigen::RowMajor>& C,
                                     const Vector& d, double tolerance, int maxIterations);
 

@@ -79,7 +79,8 @@ struct QpSession::Impl {
   Vector h, yFree;      // unconstrained minimizer of the reduced problem
   SparseCholesky chol;  // of H
   bool factored = false;
-  Eigen::MatrixXd denseL;  // small H: its dense Cholesky factor, for the active-set method
+  // Small H = L L': J = L^-T for the active-set method.
+  Eigen::MatrixXd denseJ;
   // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable Eigen::MatrixXd cachedZ;
@@ -115,8 +116,10 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
   m.factored = m.chol.factorize(m.H);
   if (m.factored) m.yFree = m.chol.solve(-m.h);
   if (m.factored && m.H.rows() <= opt.maxDenseActiveSet) {
-    Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
-    if (llt.info() == Eigen::Success) m.denseL = llt.matrixL();
+    // J = L^-T once per Hessian (every solve of the session starts the active set from it).
+    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
+    if (llt.info() == Eigen::Success)
+      m.denseJ = llt.matrixU().solve(Eigen::MatrixXd::Identity(m.H.rows(), m.H.rows()));
   }
 }
 
@@ -401,16 +404,15 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   if (!allKept)
     for (Index i : kept) keptRowsStorage.push_back(inequalities[static_cast<size_t>(i)]);
   const std::vector<LinearRow>& rows = allKept ? inequalities : keptRowsStorage;
-  SparseMatrix C;
-  Vector d;
-  if (allKept) {
-    C = Call;
-    d = dAll;
-  } else {
-    Vector unused;
-    C = rowsToMatrix(rows, n, unused) * T;
-    d = Vector(static_cast<Index>(kept.size()));
-    for (size_t i = 0; i < kept.size(); ++i) d[static_cast<Index>(i)] = dAll[kept[i]];
+  SparseMatrix C = Call;
+  Vector d = dAll;
+  if (!allKept) {  // the kept rows of G T and d
+    SparseMatrix select(static_cast<Index>(kept.size()), kAll);
+    std::vector<Eigen::Triplet<double>> ones;
+    for (size_t i = 0; i < kept.size(); ++i) ones.emplace_back(static_cast<Index>(i), kept[i], 1.0);
+    select.setFromTriplets(ones.begin(), ones.end());
+    C = select * Call;
+    d = select * dAll;
   }
   Vector y = session.yFree;
   if (C.rows() == 0) {
@@ -428,9 +430,9 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   IpmState st;
-  if (session.denseL.rows() == T.cols()) {
+  if (session.denseJ.rows() == T.cols()) {
     const ActiveSetResult as =
-        solveDenseActiveSet(session.denseL, y, Eigen::SparseMatrix<double, Eigen::RowMajor>(C), d,
+        solveDenseActiveSet(session.denseJ, y, Eigen::SparseMatrix<double, Eigen::RowMajor>(C), d,
                             opt.tolerance, opt.maxActiveSetIterations);
     y = as.y;
     st.status = as.status;
