@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <tuple>
 
 #include "param/relaxed.h"
@@ -408,17 +409,23 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   // that would stop at the same scale, and half the attempts on the way up. Past 3 x the time
   // limit the attempts are rounding only (no search, no progressive rounding): the heuristic
   // keeps climbing instead of giving up, since for s large enough rounding is valid.
-  auto attempt = [&](int k, bool cheap) {
+  struct Found {
+    GridProblem problem;
+    SearchResult result;
+    int k = 0;
+  };
+  auto attempt = [&](int k, bool cheap) -> std::optional<Found> {
     GridProblemOptions po = opt.problem;
     po.scale = opt.problem.scale * std::pow(2.0, 0.5 * k);
-    GridProblem g = buildGridProblem(minus, po);
+    Found f{buildGridProblem(minus, po), {}, k};
     if (k == 0) {
-      st.integerVariables = static_cast<Index>(g.integerVariables.size());
-      st.orientationRows = static_cast<Index>(g.orientationRows.size());
+      st.integerVariables = static_cast<Index>(f.problem.integerVariables.size());
+      st.orientationRows = static_cast<Index>(f.problem.orientationRows.size());
     }
     const Index nodes = k == 0 ? opt.nodeLimit : cheap ? 0 : opt.scaledNodeLimit;
     const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
-    SearchResult r = search(g, sep, opt, nodes, time, st, t0);
+    f.result = search(f.problem, sep, opt, nodes, time, st, t0);
+    const SearchResult& r = f.result;
     if (opt.log) {
       char line[200];
       std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far%s", po.scale,
@@ -428,22 +435,15 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     }
     if (k == 0) st.rootBound = r.rootBound;
     if (k == 0 && !r.best.valid) out.message = r.message;
-    if (!r.best.valid) return false;
-    st.scaleSteps = k;
-    st.stop = k == 0 ? r.stop : "heuristic";
-    out.objective = r.best.objective;
-    out.bound = r.bound;
-    out.x = r.best.x;
-    out.problem = std::move(g);
-    out.valid = true;
-    return true;
+    if (!r.best.valid) return std::nullopt;
+    return f;
   };
   auto tooLarge = [&](int k) {
     const double s = opt.problem.scale * std::pow(2.0, 0.5 * k);
     return area * s * s > opt.maxQuads;
   };
-  int failedBelow = 0;  // the largest k known to fail
-  for (int k = 0; k <= 2 * opt.maxScaleDoublings; k += 2) {
+  std::optional<Found> found;
+  for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
     if (tooLarge(k)) {
       out.message += (out.message.empty() ? "" : "; ") +
                      std::string("a valid map would need more than ") +
@@ -451,23 +451,19 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
                      std::to_string(opt.problem.scale * std::pow(2.0, 0.5 * k)) + ")";
       break;
     }
-    const bool cheap = k > 0 && secondsSince(t0) > 3 * opt.timeLimit;
-    if (attempt(k, cheap)) {
-      // One half step back down, when it has not failed already and time is left.
-      if (k - 1 > failedBelow && secondsSince(t0) <= 3 * opt.timeLimit) {
-        IntegerGridMap keep = std::move(out);
-        out = IntegerGridMap{};
-        out.stats = keep.stats;
-        if (!attempt(k - 1, false)) {
-          MiqpStats stats = out.stats;
-          out = std::move(keep);
-          out.stats = stats;
-          out.stats.scaleSteps = k, out.stats.stop = k == 0 ? out.stats.stop : "heuristic";
-        }
-      }
-      break;
-    }
-    failedBelow = k;
+    found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);
+    // One half step back down (k - 2 failed), while time is left.
+    if (found && k > 0 && secondsSince(t0) <= 3 * opt.timeLimit)
+      if (std::optional<Found> lower = attempt(k - 1, false)) found = std::move(lower);
+  }
+  if (found) {
+    st.scaleSteps = found->k;
+    st.stop = found->k == 0 ? found->result.stop : "heuristic";
+    out.objective = found->result.best.objective;
+    out.bound = found->result.bound;
+    out.x = found->result.best.x;
+    out.problem = std::move(found->problem);
+    out.valid = true;
   }
   if (out.valid) {
     out.cornerUV = out.problem.cornerUV(out.x);
