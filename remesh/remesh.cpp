@@ -17,8 +17,13 @@
 namespace rmiq::remesh {
 namespace {
 
-constexpr const char* kNoisySharpEdges =
-    "the sharp edges conflict with the map too often to be kept (scan noise)";
+// Thrown by remeshOnce when skipNoisySharpEdges stops the run with sharp edges; remesh()
+// catches it by type (the run without them follows).
+struct NoisySharpEdges : Error {
+  NoisySharpEdges()
+      : Error(ErrorCode::SolverFailure,
+              "the sharp edges conflict with the map too often to be kept (scan noise)") {}
+};
 
 class Timer {
  public:
@@ -120,7 +125,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   // sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent 98 s here.
   if (relaxed.problem.sharpLinesReleased && opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
       opt.features.detectSharpEdges)
-    throw Error(ErrorCode::SolverFailure, kNoisySharpEdges);
+    throw NoisySharpEdges();
   st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
   st.relaxedOrientationRows = static_cast<Index>(relaxed.orientationRows.size());
   if (!relaxed.problem.faceEdgeLength.empty()) {
@@ -311,7 +316,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
         (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
       throw;
     first = e.what();
-    noisy = first.find(kNoisySharpEdges) != std::string::npos;
+    noisy = dynamic_cast<const NoisySharpEdges*>(&e) != nullptr;
   }
   // Sharp edges the map could not keep on iso-lines leave quads folded across the crease, and
   // feature corners closer than a grid unit leave no valid rounding: without the detected
