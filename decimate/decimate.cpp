@@ -450,14 +450,18 @@ struct Work {
   bool isSingular(Index v) const {
     return v < static_cast<Index>(singularFlag.size()) && singularFlag[v];
   }
+  // Per vertex: 0 regular, kFeatureSingular (a feature vertex, a cone on a feature too) or
+  // kConeSingular (a cone off the feature curves).
+  static constexpr char kFeatureSingular = 1, kConeSingular = 2;
   std::vector<char> singularFlag;
 
   // Triangles of three cones off the feature curves use criticalAngleDeg; with a feature vertex
   // the paper's angle (fandisk edge-rel 0.05: with every such edge split, no valid map at any
   // scale when feature vertices count; with feature cones, 1025 instead of 468 quads).
   double criticalLimit(Index f) const {
-    const bool cones =
-        singularFlag[fv[f][0]] == 2 && singularFlag[fv[f][1]] == 2 && singularFlag[fv[f][2]] == 2;
+    const bool cones = singularFlag[fv[f][0]] == kConeSingular &&
+                       singularFlag[fv[f][1]] == kConeSingular &&
+                       singularFlag[fv[f][2]] == kConeSingular;
     return (cones ? opt.criticalAngleDeg : opt.featureCriticalAngleDeg) * kPi / 180.0;
   }
 
@@ -551,10 +555,10 @@ DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
   w.mark.assign(V, 0);
   w.singularFlag.assign(V, 0);
   std::vector<char> isCone(V, 0), isFeature(V, 0);
-  for (Index v : cones) w.fixed[v] = 1, isCone[v] = 1, w.singularFlag[v] = 2;
+  for (Index v : cones) w.fixed[v] = 1, isCone[v] = 1, w.singularFlag[v] = Work::kConeSingular;
   for (Index v : featureVertices) {
     w.fixed[v] = 1, isFeature[v] = 1;
-    if (options.featureVerticesSingular) w.singularFlag[v] = 1;  // a cone on a feature too
+    if (options.featureVerticesSingular) w.singularFlag[v] = Work::kFeatureSingular;
   }
   for (Index f = 0; f < F; ++f) w.touchFace(f);
   {  // feature halfedges from the vertex pairs
