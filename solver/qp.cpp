@@ -137,7 +137,10 @@ bool QpSession::feasibleWithEqualities(const std::vector<LinearRow>& rows) const
 
 QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
   QpResult r = solve(inequalities, true);
-  if (r.status == QpStatus::NumericalFailure && !inequalities.empty())
+  // A failed low-rank interior point is retried with the sparse one; the active set (small
+  // sessions) would only repeat itself.
+  const bool activeSet = impl_->denseJ.rows() > 0 && impl_->denseJ.rows() == impl_->sub.T.cols();
+  if (r.status == QpStatus::NumericalFailure && !inequalities.empty() && !activeSet)
     r = solve(inequalities, false);
   return r;
 }
