@@ -32,6 +32,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
   j["integer_critical_splits"] = s.integerCriticalSplits;
   j["separators"] = s.separators;
   j["separator_rounds"] = s.separatorRounds;
+  j["separator_start_scale"] = s.separatorStartScale;
   j["miqp"] = {{"integer_vars", m.integerVariables},
                {"nodes", m.nodes},
                {"infeasible_nodes", m.infeasibleNodes},
@@ -265,6 +266,11 @@ Runner addRemeshCommand(CLI::App& app) {
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "
             "requested)\n",
             r.stats.scale, r.stats.requestedQuads);
+      if (r.stats.separatorStartScale > 1)
+        std::printf(
+            "  the singular vertices are too close for that size: the search started at "
+            "a %gx finer grid\n",
+            r.stats.separatorStartScale);
       if (!r.valid) std::printf("  reason: %s\n", r.message.c_str());
       if (r.valid && !args->output.empty()) std::printf("  wrote %s\n", args->output.c_str());
     }

@@ -443,6 +443,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     return area * s * s > opt.maxQuads;
   };
   std::optional<Found> found;
+  int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
     if (tooLarge(k)) {
       out.message += (out.message.empty() ? "" : "; ") +
@@ -452,9 +453,39 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       break;
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);
+    top = k;
     // One half step back down (k - 2 failed), while time is left.
     if (found && k > 0 && secondsSince(t0) <= 3 * opt.timeLimit)
       if (std::optional<Found> lower = attempt(k - 1, false)) found = std::move(lower);
+  }
+  // A poor incumbent (far more quads than its scale asks for): larger scales, while time is
+  // left, until one is not poor; the least area is kept.
+  auto mapArea = [](const Found& f) {
+    const std::vector<Vec2> uv = f.problem.cornerUV(f.result.best.x);
+    double a = 0;
+    for (size_t c = 0; c + 2 < uv.size(); c += 3) {
+      const Vec2 e1 = uv[c + 1] - uv[c], e2 = uv[c + 2] - uv[c];
+      a += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+    }
+    return a;
+  };
+  auto poor = [&](const Found& f) {
+    const double s = opt.problem.scale * std::pow(2.0, 0.5 * f.k);
+    return mapArea(f) > opt.poorAreaRatio * s * s * area;
+  };
+  for (int step = 0; found && poor(*found) && step < opt.poorIncumbentSteps &&
+                     secondsSince(t0) <= 3 * opt.timeLimit && !tooLarge(top + 2);
+       ++step) {
+    top += 2;
+    std::optional<Found> next = attempt(top, false);
+    if (!next) continue;
+    if (opt.log) {
+      char line[160];
+      std::snprintf(line, sizeof line, "poor incumbent: area %.4g at k=%d, %.4g at k=%d",
+                    mapArea(*found), found->k, mapArea(*next), next->k);
+      opt.log(line);
+    }
+    if (mapArea(*next) < mapArea(*found)) found = std::move(next);
   }
   if (found) {
     st.scaleSteps = found->k;

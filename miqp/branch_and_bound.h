@@ -36,6 +36,13 @@ struct MiqpOptions {
       0.25;  // dive: round this fraction of the open variables of a class together
   double batchMaxDistance = 0.3;  // ... those at most this far from an integer
   int maxScaleDoublings = 10;
+  // A valid incumbent whose parametric area (its number of quads) exceeds this many times
+  // the area the scale asks for (s^2 x the area of M_-) is poor: the rounding kept every
+  // triangle valid by stretching the map (bunny edge-rel 0.1: 4257 quads for about 93 asked,
+  // E4 6550 for a bound of 61). The ladder then climbs on, at most `poorIncumbentSteps`
+  // doublings, until a result is not poor, and keeps the one of the least area.
+  double poorAreaRatio = 4;
+  int poorIncumbentSteps = 3;
   double maxQuads = 3e6;  // the heuristic stops (no valid map) before a scale needing more quads //
                           // primal heuristic: s = 2^k, k <= this
   std::function<void(const std::string&)>

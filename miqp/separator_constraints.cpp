@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "miqp/separator_constraints.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "param/orientation.h"
@@ -24,6 +26,40 @@ separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const G
   return s;
 }
 
+namespace {
+
+// The difference b - a of one component as a canonical string: terms sorted by variable, the
+// sign chosen so that the first coefficient is positive.
+std::string canonical(solver::LinearRow row, Index startVariable) {
+  row.terms.emplace_back(startVariable, -1.0);
+  std::map<Index, double> terms;
+  for (auto [k, a] : row.terms) terms[k] += a;
+  double sign = 0;
+  std::string out;
+  char buf[64];
+  for (auto [k, a] : terms) {
+    if (a == 0) continue;
+    if (sign == 0) sign = a > 0 ? 1 : -1;
+    std::snprintf(buf, sizeof buf, "%lld:%.12g,", static_cast<long long>(k), sign * a);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "=%.12g", sign * row.rhs + 0.0);  // no "-0"
+  return out + buf;
+}
+
+// A separator identifies the pair and the homotopy class of its path by the difference
+// vector as an expression in the variables: the same from either end (up to a quarter turn
+// and sign, hence the unordered pair of sign-normalised components) and unchanged when the
+// map moves between rounds. (A key with the path's length made the same pair "new" in every
+// round: Input_wheel added 164-639 duplicate rows per round and never converged.)
+std::string pairKey(const LinearVec2& b, Index startWedge, const GridProblem& g) {
+  std::string ku = canonical(b.u, g.u(startWedge)), kv = canonical(b.v, g.v(startWedge));
+  if (kv < ku) std::swap(ku, kv);
+  return ku + "|" + kv;
+}
+
+}  // namespace
+
 std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::Vector& x,
                                             const std::vector<separate::ConePath>& paths) {
   std::vector<Separator> out;
@@ -39,13 +75,40 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
     for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
     s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
     s.row.rhs = 1.0;
-    s.key = std::to_string(std::min(p.coneA, p.coneB)) + ":" +
-            std::to_string(std::max(p.coneA, p.coneB)) + ":" +
-            std::to_string(std::lround(p.length * 1e6));
+    s.key = pairKey(b, wa, g);
     out.push_back(std::move(s));
   }
   return out;
 }
+
+namespace {
+
+Index singularCount(const decimate::DecimatedMap& minus) {
+  Index n = 0;
+  for (char c : minus.singular) n += c != 0;
+  return n;
+}
+
+// The smallest s = 2^(k/2) at which at most maxPairsPerSingular * (singular vertices) of the
+// paths stay shorter than the radius: the relaxation scales linearly with the problem's scale
+// (the orientation epsilon too), so a path of length l at scale 1 has length s l at scale s.
+double densityScale(const decimate::DecimatedMap& minus,
+                    const std::vector<separate::ConePath>& paths,
+                    const SeparatorStageOptions& opt) {
+  const auto budget = static_cast<size_t>(
+      std::max(1.0, std::floor(opt.maxPairsPerSingular * singularCount(minus))));
+  if (paths.size() <= budget) return 1;
+  std::vector<double> length;
+  for (const separate::ConePath& p : paths) length.push_back(p.length);
+  std::nth_element(length.begin(), length.begin() + budget, length.end());
+  // paths with s * length < radius must be at most `budget`: s >= radius / length[budget]
+  const double need = opt.search.radius / std::max(length[budget], 1e-12);
+  double s = 1;
+  while (s < need * (1 - 1e-12) && s < 1e6) s *= std::sqrt(2.0);
+  return s;
+}
+
+}  // namespace
 
 SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const GridProblem& g,
                                  const SeparatorStageOptions& opt, const solver::QpOptions& qp) {
@@ -69,6 +132,17 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
     const auto paths = separate::closeConePairs(seamlessMesh(minus, g, r.x), opt.search, &ss);
     const double searchSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (round == 0) {
+      st.scale = densityScale(minus, paths, opt);
+      if (st.scale > 1) {
+        if (opt.log)
+          opt.log("separators: " + std::to_string(paths.size()) + " close pairs for " +
+                  std::to_string(singularCount(minus)) +
+                  " singular vertices, too many for the requested size: scale " +
+                  std::to_string(st.scale));
+        return st;
+      }
+    }
     bool added = false;
     Index newRows = 0;
     for (Separator& s : separatorConstraints(g, r.x, paths)) {

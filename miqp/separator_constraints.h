@@ -6,7 +6,6 @@
 #pragma once
 #include <functional>
 #include <string>
-#include <string>
 #include <vector>
 
 #include "miqp/branch_and_bound.h"
@@ -29,6 +28,14 @@ std::vector<Separator> separatorConstraints(const GridProblem& problem, const so
 struct SeparatorStageOptions {
   separate::SeparatorOptions search;
   int maxRounds = 8;
+  // A separated configuration has few close partners per singular vertex (on the grid, 8
+  // within distance sqrt 2, i.e. 4 pairs per vertex). When round 0 finds more close pairs
+  // per singular vertex than this, the requested grid is too coarse for the singularities:
+  // the stage stops and names the scale at which the pairs of round 0 would be few enough
+  // (Input_wheel edge-rel 0.05: 7269 pairs for 693 singular vertices, one relaxation with
+  // their rows did not end in 100 s; botijo edge-rel 0.2: 1274 for 74, rounding was
+  // infeasible up to scale 64).
+  double maxPairsPerSingular = 4.0;
   std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)
 };
 struct SeparatorStage {
@@ -37,6 +44,9 @@ struct SeparatorStage {
   int rounds = 0;
   bool relaxationFeasible =
       true;  // false: the last relaxation failed (the rows of that round are dropped)
+  // > 1: round 0 found too many close pairs (maxPairsPerSingular); at `scale` times the
+  // problem's scale few enough are left, and `rows` is empty. Powers of sqrt 2.
+  double scale = 1;
 };
 // Solve the relaxation, add separators for the close pairs, re-solve, until no new pair.
 SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const GridProblem& problem,

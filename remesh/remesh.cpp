@@ -160,22 +160,33 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   st.energy = useE3 ? "E3" : "E4";
 
   // ---- stage 5: separators ----
+  // When the singular vertices are far denser than the requested grid (more close pairs than
+  // a separated configuration can have), the whole search starts at the scale the separator
+  // stage names: no valid map exists near the requested size anyway.
+  double startScale = opt.miqp.problem.scale;
   miqp::SeparatorStage sep;
   if (opt.separators) {
     sep = timer.run("separators", [&] {
       miqp::GridProblemOptions po = opt.miqp.problem;
       po.alpha = opt.alpha;
       if (useE3) po.e3 = &e3;
-      const miqp::GridProblem g = miqp::buildGridProblem(minus, po);
       miqp::SeparatorStageOptions so;
       so.search = opt.separatorSearch;
       so.maxRounds = opt.maxSeparatorRounds;
+      so.maxPairsPerSingular = opt.maxSeparatorPairsPerSingular;
       so.log = opt.miqp.log;
-      return miqp::computeSeparators(minus, g, so, opt.miqp.qp);
+      for (;;) {
+        po.scale = startScale;
+        miqp::SeparatorStage s =
+            miqp::computeSeparators(minus, miqp::buildGridProblem(minus, po), so, opt.miqp.qp);
+        if (s.scale <= 1) return s;
+        startScale *= s.scale;
+      }
     });
   }
   st.separators = static_cast<Index>(sep.rows.size());
   st.separatorRounds = sep.rounds;
+  st.separatorStartScale = startScale;
 
   // ---- stages 6-9, at a larger scale again while the quads fold on the surface ----
   // The map is valid by construction, but a coarse quad's straight edges can cut a curved
@@ -183,6 +194,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   // the surface; a finer grid follows the surface more closely, so the attempt is repeated
   // with sqrt 2 times the density until the quad mesh verifies.
   miqp::MiqpOptions mo = opt.miqp;
+  mo.problem.scale = startScale;
   mo.problem.alpha = opt.alpha;
   if (useE3) mo.problem.e3 = &e3;
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts; ++attempt) {

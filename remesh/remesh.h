@@ -62,6 +62,9 @@ struct RemeshOptions {
   enum class Energy { Auto, E3, E4 } energy = Energy::Auto;
   separate::SeparatorOptions separatorSearch;
   int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
+  // More close pairs than this per singular vertex: the search starts at a larger scale
+  // (miqp::SeparatorStageOptions::maxPairsPerSingular)
+  double maxSeparatorPairsPerSingular = 4.0;
   miqp::MiqpOptions miqp;
   // Stage 7 (opt-in): measured, it does not remove the few folded quads seen on rocker-arm and
   // face and makes the disk need a finer grid, so it is off by default.
@@ -109,6 +112,9 @@ struct RemeshStats {
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
   Index separators = 0;  // separator inequalities added
   int separatorRounds = 0;
+  // scale at which stages 5-6 started (> 1: the singular vertices were too dense for the
+  // requested size, SeparatorStageOptions::maxPairsPerSingular)
+  double separatorStartScale = 1;
   double requestedEdgeLength = 0;   // world units
   double achievedEdgeLength = 0;    // mean quad edge length
   double requestedQuads = 0;        // area / h^2

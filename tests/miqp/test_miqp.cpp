@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <set>
 #include <string>
 
 #include "mesh/examples.h"
@@ -326,6 +327,70 @@ TEST(Miqp, SolveRelaxationHonoursTheFixes) {
   EXPECT_NEAR(fixed.x[k], value, 1e-9);
   EXPECT_GE(g.energy(fixed.x), g.energy(root.x) - 1e-9);
   for (const auto& row : g.orientationRows) EXPECT_GE(param::rowValue(row, fixed.x), -1e-7);
+}
+
+// The same straight path seen from its other end (coneB -> coneA): the halfedges crossed in
+// reverse order, each as the halfedge of the face being left, i.e. the opposite halfedge.
+separate::ConePath reversed(const separate::ConePath& p, const std::vector<Index>& opposite) {
+  separate::ConePath q = p;
+  std::swap(q.coneA, q.coneB);
+  std::swap(q.startCorner, q.endCorner);
+  q.crossed.assign(p.crossed.rbegin(), p.crossed.rend());
+  for (Index& h : q.crossed) h = opposite[h];
+  return q;
+}
+
+TEST(Separators, APairHasOneKeyFromBothEndsAndItsRowAgrees) {
+  // The key identifies a separator across rounds and ends (a key with the path's length made
+  // the same pair new in every round). Its row is the same condition from either end.
+  size_t tested = 0;
+  for (auto [name, edgeRel] : {std::pair{"genus2", 0.05}, {"genus2", 0.2}, {"sphere", 0.2}}) {
+    const Minus m = decimated(meshByName(name), edgeRel);
+    const miqp::GridProblem g = miqp::buildGridProblem(m.d);
+    const solver::QpResult r = miqp::solveRelaxation(g, {}, {}, miqp::MiqpOptions().qp);
+    ASSERT_EQ(r.status, solver::QpStatus::Optimal) << name;
+    const auto paths = separate::closeConePairs(miqp::seamlessMesh(m.d, g, r.x));
+    tested += paths.size();
+    std::vector<separate::ConePath> back;
+    for (const auto& p : paths) back.push_back(reversed(p, m.d.opposite));
+    const auto a = miqp::separatorConstraints(g, r.x, paths);
+    const auto b = miqp::separatorConstraints(g, r.x, back);
+    ASSERT_EQ(a.size(), b.size());
+    std::set<std::string> keys;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].key, b[i].key) << name << " path " << i;
+      EXPECT_NEAR(param::rowValue(a[i].row, r.x), param::rowValue(b[i].row, r.x), 1e-7)
+          << name << " path " << i;
+      keys.insert(a[i].key);
+    }
+    // Distinct cone pairs never share a key.
+    std::set<std::pair<Index, Index>> pairs;
+    for (const auto& p : paths) pairs.insert(std::minmax(p.coneA, p.coneB));
+    EXPECT_GE(keys.size(), pairs.size()) << name;
+  }
+  EXPECT_GT(tested, 0u) << "no close pair to test with";
+}
+
+TEST(Separators, TooManyClosePairsNameALargerScale) {
+  // With a budget of (almost) no pair per singular vertex the stage stops at round 0 and names
+  // a scale; at that scale the same budget holds (the relaxation scales linearly).
+  const Minus m = decimated(meshByName("genus2"), 0.2);
+  miqp::GridProblemOptions po;
+  miqp::SeparatorStageOptions so;
+  so.maxPairsPerSingular = 0.01;
+  const miqp::SeparatorStage st =
+      miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d, po), so, miqp::MiqpOptions().qp);
+  ASSERT_GT(st.scale, 1.0);
+  EXPECT_TRUE(st.rows.empty());
+  EXPECT_EQ(st.rounds, 1);
+  po.scale = st.scale * 1.0001;  // past round-off at the threshold
+  const miqp::SeparatorStage at =
+      miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d, po), so, miqp::MiqpOptions().qp);
+  EXPECT_EQ(at.scale, 1.0);
+  // The default budget keeps the requested scale on this mesh.
+  const miqp::SeparatorStage normal =
+      miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d), {}, miqp::MiqpOptions().qp);
+  EXPECT_EQ(normal.scale, 1.0);
 }
 
 }  // namespace
