@@ -29,8 +29,8 @@ separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const G
 namespace {
 
 // The difference b - a of one component as a canonical string: terms sorted by variable, the
-// sign chosen so that the first coefficient is positive.
-std::string canonical(solver::LinearRow row, Index startVariable) {
+// sign chosen so that the first coefficient is positive (returned too).
+std::pair<std::string, double> canonical(solver::LinearRow row, Index startVariable) {
   row.terms.emplace_back(startVariable, -1.0);
   std::map<Index, double> terms;
   for (auto [k, a] : row.terms) terms[k] += a;
@@ -44,18 +44,24 @@ std::string canonical(solver::LinearRow row, Index startVariable) {
     out += buf;
   }
   std::snprintf(buf, sizeof buf, "=%.12g", sign * row.rhs + 0.0);  // no "-0"
-  return out + buf;
+  return {out + buf, sign};
 }
 
-// A separator identifies the pair and the homotopy class of its path by the difference
-// vector as an expression in the variables: the same from either end (up to a quarter turn
-// and sign, hence the unordered pair of sign-normalised components) and unchanged when the
-// map moves between rounds. (A key with the path's length made the same pair "new" in every
-// round: Input_wheel added 164-639 duplicate rows per round and never converged.)
-std::string pairKey(const LinearVec2& b, Index startWedge, const GridProblem& g) {
-  std::string ku = canonical(b.u, g.u(startWedge)), kv = canonical(b.v, g.v(startWedge));
-  if (kv < ku) std::swap(ku, kv);
-  return ku + "|" + kv;
+// A separator is identified by its pair and the homotopy class of its path, i.e. the
+// difference vector as an expression in the variables (the same from either end up to a
+// quarter turn and sign, hence the unordered pair of sign-normalised components, and
+// unchanged when the map moves between rounds), and by the component it separates with its
+// sign. A pair whose larger component changes between rounds so gets a row on both axes:
+// diagonal neighbours then keep their order, which rounding needs (hand_lowres edge-rel 0.025
+// is valid at scale 1 only so). A key with the path's length made the same pair "new" in
+// every round instead (Input_wheel added 164-639 rows per round and never converged).
+std::string separatorKey(const LinearVec2& b, Index startWedge, const GridProblem& g, int axis,
+                         double rowSign) {
+  const auto [ku, su] = canonical(b.u, g.u(startWedge));
+  const auto [kv, sv] = canonical(b.v, g.v(startWedge));
+  const std::string& separated = axis == 0 ? ku : kv;
+  const double sign = rowSign * (axis == 0 ? su : sv);
+  return std::min(ku, kv) + "|" + std::max(ku, kv) + "#" + separated + (sign > 0 ? "+" : "-");
 }
 
 }  // namespace
@@ -75,7 +81,7 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
     for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
     s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
     s.row.rhs = 1.0;
-    s.key = pairKey(b, wa, g);
+    s.key = separatorKey(b, wa, g, axis, sign);
     out.push_back(std::move(s));
   }
   return out;

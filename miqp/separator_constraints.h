@@ -20,7 +20,7 @@ separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const G
 struct Separator {
   separate::ConePath path;
   solver::LinearRow row;  // s * (delta_axis) >= 1
-  std::string key;        // identifies the pair and path (to add each once)
+  std::string key;  // pair, homotopy class of the path and separated component (add each once)
 };
 std::vector<Separator> separatorConstraints(const GridProblem& problem, const solver::Vector& x,
                                             const std::vector<separate::ConePath>& paths);
