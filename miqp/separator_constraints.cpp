@@ -67,22 +67,26 @@ std::string separatorKey(const LinearVec2& b, Index startWedge, const GridProble
 }  // namespace
 
 std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::Vector& x,
-                                            const std::vector<separate::ConePath>& paths) {
+                                            const std::vector<separate::ConePath>& paths,
+                                            double diagonalThreshold) {
   std::vector<Separator> out;
   for (const separate::ConePath& p : paths) {
     const LinearVec2 b = g.pathExpression(p.endCorner, p.crossed);
     const Index wa = g.cornerWedge[p.startCorner];
     const Vec2 delta(param::rowValue(b.u, x) - x[g.u(wa)], param::rowValue(b.v, x) - x[g.v(wa)]);
-    const int axis = std::fabs(delta.x()) >= std::fabs(delta.y()) ? 0 : 1;
-    const double sign = delta[axis] >= 0 ? 1.0 : -1.0;
-    Separator s;
-    s.path = p;
-    const solver::LinearRow& comp = axis == 0 ? b.u : b.v;
-    for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
-    s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
-    s.row.rhs = 1.0;
-    s.key = separatorKey(b, wa, g, axis, sign);
-    out.push_back(std::move(s));
+    const int major = std::fabs(delta.x()) >= std::fabs(delta.y()) ? 0 : 1;
+    for (int axis : {major, 1 - major}) {
+      if (axis != major && !(std::fabs(delta[axis]) >= diagonalThreshold)) continue;
+      const double sign = delta[axis] >= 0 ? 1.0 : -1.0;
+      Separator s;
+      s.path = p;
+      const solver::LinearRow& comp = axis == 0 ? b.u : b.v;
+      for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
+      s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
+      s.row.rhs = 1.0;
+      s.key = separatorKey(b, wa, g, axis, sign);
+      out.push_back(std::move(s));
+    }
   }
   return out;
 }
@@ -151,7 +155,7 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
     }
     bool added = false;
     Index newRows = 0;
-    for (Separator& s : separatorConstraints(g, r.x, paths)) {
+    for (Separator& s : separatorConstraints(g, r.x, paths, opt.diagonalThreshold)) {
       if (!seen.insert(s.key).second) continue;
       st.rows.push_back(std::move(s.row));
       ++st.pairs, ++newRows;

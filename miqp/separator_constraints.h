@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Stage 5 in the variables of stage 6 (paper Sec. 3.3): the close cone pairs of the current
 // solution (separate/separators.h) become sign-fixed separators |du| >= 1 or |dv| >= 1 (the
-// larger component of the current difference), with the difference expressed in the chart
-// of the first cone through the transitions along the path (translations are variables).
+// larger component of the current difference; both for diagonal neighbours), with the
+// difference expressed in the chart of the first cone through the transitions along the path
+// (translations are variables).
 #pragma once
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,8 +24,18 @@ struct Separator {
   solver::LinearRow row;  // s * (delta_axis) >= 1
   std::string key;  // pair, homotopy class of the path and separated component (add each once)
 };
-std::vector<Separator> separatorConstraints(const GridProblem& problem, const solver::Vector& x,
-                                            const std::vector<separate::ConePath>& paths);
+// One row per path on its larger component; a second on the smaller one when that is at least
+// `diagonalThreshold` (grid units) in x: the pair is then a diagonal neighbour, and rounding
+// one axis alone can swap its order on the other, which flips the thin triangles between
+// the two (botijo edge-rel 0.2: Farkas certificates of two orientation rows of such a
+// triangle). Measured with 0.5: botijo 0.2 88478 -> 471 quads, fandisk --layout 2975 -> 94,
+// deckel 0.05 11016 -> 5461, face 0.05 2399 -> 811, fertility 0.05 734 -> 402; but hand 0.05
+// 1088 -> 1750 and random sphere 2 (quads checked on the sphere) folded at every scale, so it
+// is off by default (infinity).
+std::vector<Separator> separatorConstraints(
+    const GridProblem& problem, const solver::Vector& x,
+    const std::vector<separate::ConePath>& paths,
+    double diagonalThreshold = std::numeric_limits<double>::infinity());
 
 struct SeparatorStageOptions {
   separate::SeparatorOptions search;
@@ -36,6 +48,7 @@ struct SeparatorStageOptions {
   // their rows did not end in 100 s; botijo edge-rel 0.2: 1274 for 74, rounding was
   // infeasible up to scale 64).
   double maxPairsPerSingular = 4.0;
+  double diagonalThreshold = 0.5;               // separatorConstraints: rows on both axes from this
   std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)
 };
 struct SeparatorStage {

@@ -174,6 +174,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
       so.search = opt.separatorSearch;
       so.maxRounds = opt.maxSeparatorRounds;
       so.maxPairsPerSingular = opt.maxSeparatorPairsPerSingular;
+      so.diagonalThreshold = opt.diagonalSeparators;
       so.log = opt.miqp.log;
       for (;;) {
         po.scale = startScale;

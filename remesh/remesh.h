@@ -9,6 +9,7 @@
 // says what failed when it is false.
 #pragma once
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,9 @@ struct RemeshOptions {
   // More close pairs than this per singular vertex: the search starts at a larger scale
   // (miqp::SeparatorStageOptions::maxPairsPerSingular)
   double maxSeparatorPairsPerSingular = 4.0;
+  // Separators on both axes for pairs whose smaller component is at least this (grid units;
+  // miqp::SeparatorStageOptions::diagonalThreshold, off by default)
+  double diagonalSeparators = std::numeric_limits<double>::infinity();
   miqp::MiqpOptions miqp;
   // Stage 7 (opt-in): measured, it does not remove the few folded quads seen on rocker-arm and
   // face and makes the disk need a finer grid, so it is off by default.

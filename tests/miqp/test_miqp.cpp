@@ -363,6 +363,18 @@ TEST(Separators, APairHasOneKeyFromBothEndsAndItsRowAgrees) {
           << name << " path " << i;
       keys.insert(a[i].key);
     }
+    // Diagonal separators (threshold 0): a second row per path, on the other component,
+    // with its sign: its value at x is |smaller component| - 1.
+    const auto both = miqp::separatorConstraints(g, r.x, paths, 0.0);
+    ASSERT_EQ(both.size(), 2 * a.size()) << name;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double major = param::rowValue(both[2 * i].row, r.x) + 1;
+      const double minor = param::rowValue(both[2 * i + 1].row, r.x) + 1;
+      EXPECT_NEAR(param::rowValue(a[i].row, r.x) + 1, major, 1e-12) << name;
+      EXPECT_GE(minor, -1e-12) << name;
+      EXPECT_LE(minor, major + 1e-12) << name;
+      EXPECT_NE(both[2 * i].key, both[2 * i + 1].key) << name;
+    }
     // Distinct cone pairs never share a key.
     std::set<std::pair<Index, Index>> pairs;
     for (const auto& p : paths) pairs.insert(std::minmax(p.coneA, p.coneB));
