@@ -143,6 +143,10 @@ Runner addRemeshCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--node-limit", args->options.miqp.nodeLimit, "QP relaxations in the search")
       ->capture_default_str();
+  sub->add_option("--max-close-pairs", args->options.maxSeparatorPairsPerSingular,
+                  "Start the search at a larger scale when the relaxation has more close cone "
+                  "pairs than this per singular vertex")
+      ->capture_default_str();
   sub->add_option("--diagonal-separators", args->options.diagonalSeparators,
                   "Also separate a close cone pair on its smaller axis when that is at least this "
                   "(grid units; e.g. 0.5): coarser results on some meshes, off by default");

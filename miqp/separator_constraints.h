@@ -41,14 +41,15 @@ struct SeparatorStageOptions {
   separate::SeparatorOptions search;
   int maxRounds = 8;
   // A separated configuration has few close partners per singular vertex (on the grid, 8
-  // within distance sqrt 2, i.e. 4 pairs per vertex). When round 0 finds more close pairs
-  // per singular vertex than this, the requested grid is too coarse for the singularities:
-  // the stage stops and names the scale at which the pairs of round 0 would be few enough
-  // (Input_wheel edge-rel 0.05: 7269 pairs for 693 singular vertices, one relaxation with
-  // their rows did not end in 100 s; botijo edge-rel 0.2: 1274 for 74, rounding was
-  // infeasible up to scale 64).
-  double maxPairsPerSingular = 4.0;
-  double diagonalThreshold = 0.5;               // separatorConstraints: rows on both axes from this
+  // within distance sqrt 2). When round 0 finds more close pairs per singular vertex than
+  // this, the requested grid is too coarse for the singularities: the stage stops and names
+  // the scale at which the pairs of round 0 would be few enough (Input_wheel edge-rel 0.05:
+  // 7269 pairs for 693 singular vertices, one relaxation with their rows did not end in
+  // 100 s). Measured: 4 started fertility 0.1 / 0.2, bunny 0.2 and face 0.2 at needlessly
+  // large scales (735 / 749 / 242 / 171 quads; with 8: 373 / 400 / 120 / 87).
+  double maxPairsPerSingular = 8.0;
+  // separatorConstraints: rows on both axes from this smaller component (off by default)
+  double diagonalThreshold = std::numeric_limits<double>::infinity();
   std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)
 };
 struct SeparatorStage {

@@ -65,7 +65,7 @@ struct RemeshOptions {
   int maxSeparatorRounds = 8;  // re-solve and search again while new close pairs appear
   // More close pairs than this per singular vertex: the search starts at a larger scale
   // (miqp::SeparatorStageOptions::maxPairsPerSingular)
-  double maxSeparatorPairsPerSingular = 4.0;
+  double maxSeparatorPairsPerSingular = 8.0;
   // Separators on both axes for pairs whose smaller component is at least this (grid units;
   // miqp::SeparatorStageOptions::diagonalThreshold, off by default)
   double diagonalSeparators = std::numeric_limits<double>::infinity();
