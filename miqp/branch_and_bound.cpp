@@ -18,6 +18,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kIntegral = 1e-7;  // a value this close to an integer counts as integral
 
+// Signed area of a per-corner parametrization (corners 3f, 3f+1, 3f+2 of face f).
+double parametricArea(const std::vector<Vec2>& cornerUV) {
+  double a = 0;
+  for (size_t c = 0; c + 2 < cornerUV.size(); c += 3) {
+    const Vec2 e1 = cornerUV[c + 1] - cornerUV[c], e2 = cornerUV[c + 2] - cornerUV[c];
+    a += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+  }
+  return a;
+}
+
 double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -399,11 +409,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   st.separatorRows = static_cast<Index>(sep.size());
   // Scale 1 is the requested size; when it has no valid integer point within the budget,
   // the primal heuristic goes to s = 2^(k/2) (twice the quads per step) with a smaller budget.
-  double area = 0;  // parametric area of M_- at scale 1: about the number of quads
-  for (Index f = 0; f < minus.numFaces(); ++f) {
-    const Vec2 *c = &minus.mesh.uv[3 * f], e1 = c[1] - c[0], e2 = c[2] - c[0];
-    area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
-  }
+  const double area = parametricArea(minus.mesh.uv);  // of M_- at scale 1: about the quads
   // The ladder: s = 2^(k/2). After scale 1 it doubles (k += 2) until a valid map, then tries
   // the half step below that (k - 1) once: at most two more attempts than a sqrt 2 ladder
   // that would stop at the same scale, and half the attempts on the way up. Past 3 x the time
@@ -413,10 +419,12 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     GridProblem problem;
     SearchResult result;
     int k = 0;
+    double area = 0;  // parametric area of the map: its number of quads
   };
+  auto scaleOf = [&](int k) { return opt.problem.scale * std::pow(2.0, 0.5 * k); };
   auto attempt = [&](int k, bool cheap) -> std::optional<Found> {
     GridProblemOptions po = opt.problem;
-    po.scale = opt.problem.scale * std::pow(2.0, 0.5 * k);
+    po.scale = scaleOf(k);
     Found f{buildGridProblem(minus, po), {}, k};
     if (k == 0) {
       st.integerVariables = static_cast<Index>(f.problem.integerVariables.size());
@@ -436,12 +444,10 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (k == 0) st.rootBound = r.rootBound;
     if (k == 0 && !r.best.valid) out.message = r.message;
     if (!r.best.valid) return std::nullopt;
+    f.area = parametricArea(f.problem.cornerUV(r.best.x));
     return f;
   };
-  auto tooLarge = [&](int k) {
-    const double s = opt.problem.scale * std::pow(2.0, 0.5 * k);
-    return area * s * s > opt.maxQuads;
-  };
+  auto tooLarge = [&](int k) { return area * scaleOf(k) * scaleOf(k) > opt.maxQuads; };
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
@@ -449,7 +455,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       out.message += (out.message.empty() ? "" : "; ") +
                      std::string("a valid map would need more than ") +
                      std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
-                     std::to_string(opt.problem.scale * std::pow(2.0, 0.5 * k)) + ")";
+                     std::to_string(scaleOf(k)) + ")";
       break;
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);
@@ -460,18 +466,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   }
   // A poor incumbent (far more quads than its scale asks for): larger scales, while time is
   // left, until one is not poor; the least area is kept.
-  auto mapArea = [](const Found& f) {
-    const std::vector<Vec2> uv = f.problem.cornerUV(f.result.best.x);
-    double a = 0;
-    for (size_t c = 0; c + 2 < uv.size(); c += 3) {
-      const Vec2 e1 = uv[c + 1] - uv[c], e2 = uv[c + 2] - uv[c];
-      a += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
-    }
-    return a;
-  };
   auto poor = [&](const Found& f) {
-    const double s = opt.problem.scale * std::pow(2.0, 0.5 * f.k);
-    return mapArea(f) > opt.poorAreaRatio * s * s * area;
+    return f.area > opt.poorAreaRatio * scaleOf(f.k) * scaleOf(f.k) * area;
   };
   for (int step = 0; found && poor(*found) && step < opt.poorIncumbentSteps &&
                      secondsSince(t0) <= 3 * opt.timeLimit && !tooLarge(top + 2);
@@ -482,10 +478,10 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (opt.log) {
       char line[160];
       std::snprintf(line, sizeof line, "poor incumbent: area %.4g at k=%d, %.4g at k=%d",
-                    mapArea(*found), found->k, mapArea(*next), next->k);
+                    found->area, found->k, next->area, next->k);
       opt.log(line);
     }
-    if (mapArea(*next) < mapArea(*found)) found = std::move(next);
+    if (next->area < found->area) found = std::move(next);
   }
   if (found) {
     st.scaleSteps = found->k;
