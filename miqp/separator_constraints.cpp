@@ -28,12 +28,12 @@ separate::SeamlessMesh seamlessMesh(const decimate::DecimatedMap& minus, const G
 
 namespace {
 
-// The difference b - a of one component as a canonical string: terms sorted by variable, the
-// sign chosen so that the first coefficient is positive (returned too).
-std::pair<std::string, double> canonical(solver::LinearRow row, Index startVariable) {
-  row.terms.emplace_back(startVariable, -1.0);
+// One component of the difference b - a (a: the start wedge's variable) as a canonical
+// string: terms sorted by variable, the sign chosen so that the first coefficient is positive
+// (returned too).
+std::pair<std::string, double> canonical(const solver::LinearRow& difference) {
   std::map<Index, double> terms;
-  for (auto [k, a] : row.terms) terms[k] += a;
+  for (auto [k, a] : difference.terms) terms[k] += a;
   double sign = 0;
   std::string out;
   char buf[64];
@@ -43,7 +43,7 @@ std::pair<std::string, double> canonical(solver::LinearRow row, Index startVaria
     std::snprintf(buf, sizeof buf, "%lld:%.12g,", static_cast<long long>(k), sign * a);
     out += buf;
   }
-  std::snprintf(buf, sizeof buf, "=%.12g", sign * row.rhs + 0.0);  // no "-0"
+  std::snprintf(buf, sizeof buf, "=%.12g", sign * difference.rhs + 0.0);  // no "-0"
   return {out + buf, sign};
 }
 
@@ -55,13 +55,12 @@ std::pair<std::string, double> canonical(solver::LinearRow row, Index startVaria
 // diagonal neighbours then keep their order, which rounding needs (hand_lowres edge-rel 0.025
 // is valid at scale 1 only so). A key with the path's length made the same pair "new" in
 // every round instead (Input_wheel added 164-639 rows per round and never converged).
-std::string separatorKey(const LinearVec2& b, Index startWedge, const GridProblem& g, int axis,
+std::string separatorKey(const std::pair<std::string, double> (&component)[2], int axis,
                          double rowSign) {
-  const auto [ku, su] = canonical(b.u, g.u(startWedge));
-  const auto [kv, sv] = canonical(b.v, g.v(startWedge));
-  const std::string& separated = axis == 0 ? ku : kv;
-  const double sign = rowSign * (axis == 0 ? su : sv);
-  return std::min(ku, kv) + "|" + std::max(ku, kv) + "#" + separated + (sign > 0 ? "+" : "-");
+  const std::string &ku = component[0].first, &kv = component[1].first;
+  const double sign = rowSign * component[axis].second;
+  return std::min(ku, kv) + "|" + std::max(ku, kv) + "#" + component[axis].first +
+         (sign > 0 ? "+" : "-");
 }
 
 }  // namespace
@@ -73,18 +72,22 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
   for (const separate::ConePath& p : paths) {
     const LinearVec2 b = g.pathExpression(p.endCorner, p.crossed);
     const Index wa = g.cornerWedge[p.startCorner];
-    const Vec2 delta(param::rowValue(b.u, x) - x[g.u(wa)], param::rowValue(b.v, x) - x[g.v(wa)]);
+    // b - a per component: the terms of b, then a's variable
+    solver::LinearRow difference[2] = {b.u, b.v};
+    difference[0].terms.emplace_back(g.u(wa), -1.0);
+    difference[1].terms.emplace_back(g.v(wa), -1.0);
+    const Vec2 delta(param::rowValue(difference[0], x), param::rowValue(difference[1], x));
+    const std::pair<std::string, double> component[2] = {canonical(difference[0]),
+                                                         canonical(difference[1])};
     const int major = std::fabs(delta.x()) >= std::fabs(delta.y()) ? 0 : 1;
     for (int axis : {major, 1 - major}) {
       if (axis != major && !(std::fabs(delta[axis]) >= diagonalThreshold)) continue;
       const double sign = delta[axis] >= 0 ? 1.0 : -1.0;
       Separator s;
       s.path = p;
-      const solver::LinearRow& comp = axis == 0 ? b.u : b.v;
-      for (auto [k, a] : comp.terms) s.row.terms.emplace_back(k, sign * a);
-      s.row.terms.emplace_back(axis == 0 ? g.u(wa) : g.v(wa), -sign);
+      for (auto [k, a] : difference[axis].terms) s.row.terms.emplace_back(k, sign * a);
       s.row.rhs = 1.0;
-      s.key = separatorKey(b, wa, g, axis, sign);
+      s.key = separatorKey(component, axis, sign);
       out.push_back(std::move(s));
     }
   }
