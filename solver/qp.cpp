@@ -81,6 +81,8 @@ struct QpSession::Impl {
   bool factored = false;
   // Small H = L L': J = L^-T for the active-set method.
   Eigen::MatrixXd denseJ;
+  // Whether the inequality solves use the dense active set (a small session whose H factored).
+  bool activeSet() const { return denseJ.rows() > 0 && denseJ.rows() == sub.T.cols(); }
   // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable Eigen::MatrixXd cachedZ;
@@ -139,8 +141,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities) const {
   QpResult r = solve(inequalities, true);
   // A failed low-rank interior point is retried with the sparse one; the active set (small
   // sessions) would only repeat itself.
-  const bool activeSet = impl_->denseJ.rows() > 0 && impl_->denseJ.rows() == impl_->sub.T.cols();
-  if (r.status == QpStatus::NumericalFailure && !inequalities.empty() && !activeSet)
+  if (r.status == QpStatus::NumericalFailure && !inequalities.empty() && !impl_->activeSet())
     r = solve(inequalities, false);
   return r;
 }
@@ -433,7 +434,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   IpmState st;
-  if (session.denseJ.rows() == T.cols()) {
+  if (session.activeSet()) {
     const ActiveSetResult as =
         solveDenseActiveSet(session.denseJ, y, Eigen::SparseMatrix<double, Eigen::RowMajor>(C), d,
                             opt.tolerance, opt.maxActiveSetIterations);
