@@ -8,6 +8,7 @@
 #include "solver/active_set.h"
 #include "solver/cholesky.h"
 #include "solver/elimination.h"
+#include "solver/normal_matrix.h"
 #include "solver/qp.h"
 
 namespace rmiq::solver {
@@ -306,6 +307,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
   Vector& s = st.s;
   Vector& z = st.z;
   SparseCholesky chol;
+  NormalMatrix normal(H, C);
   Index patternNnz = -1;
   for (int it = 0; it < opt.maxIterations; ++it) {
     st.iterations = it + 1;
@@ -314,7 +316,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
     const double mu = s.dot(z) / m;
     if (stops(st, y, rd.lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     const Vector w = z.cwiseQuotient(s);
-    SparseMatrix M = H + Ct * w.asDiagonal() * C;
+    const SparseMatrix& M = normal.assemble(w);  // lower triangle
     if (M.nonZeros() != patternNnz) chol.analyzePattern(M), patternNnz = M.nonZeros();
     // Large barrier weights make M numerically semidefinite late in the iteration: retry with a
     // growing diagonal shift (it only damps the Newton step; the residuals decide convergence).
