@@ -166,6 +166,9 @@ Runner addRemeshCommand(CLI::App& app) {
                   "Split an edge of every triangle of M_- with three singular vertices whose "
                   "opposite angle exceeds this (degrees; 0: every such triangle)")
       ->capture_default_str();
+  sub->add_option("--feature-critical-angle", args->options.decimate.featureCriticalAngleDeg,
+                  "The same for such triangles with a feature vertex (degrees; the paper's 110)")
+      ->capture_default_str();
   sub->add_option("--ablation", args->ablation,
                   "Leave a stage out: no-decimation, no-separators, no-integer-critical-splits")
       ->check(CLI::IsMember({"no-decimation", "no-separators", "no-integer-critical-splits"}));

@@ -87,32 +87,43 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
-  // it by up to step/2 times their coefficients, so the relaxations of the rounding ask for
-  // that much more on the integers not fixed yet: rounding them then keeps every separator.
-  // The coefficients are those of the branch variables (the row in the reduced variables):
-  // the implied integers move with them.
-  std::vector<char> isFixed(g.numVariables(), 0), isBranchY(red.numReduced(), 0);
-  for (Index k : red.branchVariables) isBranchY[red.sub.freeOf[k]] = 1;
-  auto withMargin = [&] {
+  // it by up to step/2 times their coefficients. The fallback of progressive rounding asks
+  // the relaxations for that much more (a margin) on the integers of the class being rounded
+  // that are not fixed yet, so rounding them keeps every separator. The coefficients are those
+  // of the branch variables (the row in the reduced variables): the implied integers move with
+  // them. Margins are a fallback only: a path across a few cut arcs has several such terms,
+  // and the relaxation with their margins stretched the whole map so far that rounding the
+  // cones then broke the orientation constraints of slivers (bunny edge-rel 0.1: 4257 quads
+  // for about 93 asked, against 141 without margins; fertility 0.05: valid at scale 1 only
+  // without them).
+  std::vector<char> isFixed(g.numVariables(), 0);
+  std::vector<int> classY(red.numReduced(), -1);
+  for (size_t i = 0; i < red.branchVariables.size(); ++i)
+    classY[red.sub.freeOf[red.branchVariables[i]]] = red.branchClass[i];
+  auto withMargin = [&](int cls) {
     std::vector<char> fixedY(red.numReduced(), 0);
     for (Index k : red.branchVariables)
       if (isFixed[k]) fixedY[red.sub.freeOf[k]] = 1;
     std::vector<solver::LinearRow> rows = sep;
     for (solver::LinearRow& row : rows)
       for (auto [j, b] : row.terms)
-        if (isBranchY[j] && !fixedY[j]) row.rhs += 0.5 * step * std::fabs(b);
+        if (classY[j] == cls && !fixedY[j]) row.rhs += 0.5 * step * std::fabs(b);
     return rows;
   };
-  const solver::Vector xRoot = x;
-  bool marginsFeasible = true;  // else only progressive rounding without margins is tried
-  if (!sep.empty()) {
-    const solver::QpResult r0 = solveRelaxation(red, withMargin(), fixes, qp, active);
-    if (log)
-      log(std::string("round: separators with rounding margin, relaxation ") +
-          solver::toString(r0.status));
-    marginsFeasible = feasible(r0);
-    if (marginsFeasible) x = r0.x;
-  }
+  // The relaxation with the margins of class 0, solved when progressive rounding needs it.
+  std::optional<solver::Vector> xMargin;
+  bool marginsTried = false;
+  auto marginStart = [&]() -> const std::optional<solver::Vector>& {
+    if (!marginsTried && !sep.empty()) {
+      marginsTried = true;
+      const solver::QpResult r0 = solveRelaxation(red, withMargin(0), {}, qp, active);
+      if (log)
+        log(std::string("round: separators with rounding margin, relaxation ") +
+            solver::toString(r0.status));
+      if (feasible(r0)) xMargin = r0.x;
+    }
+    return xMargin;
+  };
   for (int cls = 0; cls < 3; ++cls) {
     const Fixes beforeClass = fixes;
     const solver::Vector xBeforeClass = x;
@@ -156,15 +167,12 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       }
     }
     for (auto [k, v] : fixes) isFixed[k] = 1;
-    const solver::QpResult r = marginsFeasible
-                                   ? solveRelaxation(red, withMargin(), fixes, qp, active)
-                                   : solver::QpResult{};
-    if (log && marginsFeasible) {
+    const solver::QpResult r = solveRelaxation(red, sep, fixes, qp, active);
+    if (log) {
       std::string why;
       if (!feasible(r)) {
         why = ": " + std::to_string(violatedDeterminedRows(red, fixes, red.orientationRows)) +
-              " orientation rows and " +
-              std::to_string(violatedDeterminedRows(red, fixes, withMargin())) +
+              " orientation rows and " + std::to_string(violatedDeterminedRows(red, fixes, sep)) +
               " separators fixed by the rounding are violated";
       }
       log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
@@ -181,7 +189,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     // with the plain separators (every re-solve keeps them), then with rounding margins.
     auto progressive = [&](bool margins) {
       fixes = beforeClass;
-      x = cls == 0 && !margins ? xRoot : xBeforeClass;
+      x = cls == 0 && margins ? *xMargin : xBeforeClass;
       for (const auto& [d, k] : order) isFixed[k] = 0;
       std::vector<Index> open;
       for (const auto& [d, k] : order) open.push_back(k);
@@ -201,7 +209,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
           if (integerConflict(red, t)) return false;
           for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 1;
           const solver::QpResult rr =
-              solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
+              solveRelaxation(red, margins ? withMargin(cls) : sep, t, qp, active);
           if (feasible(rr)) {
             x = rr.x;
             return true;
@@ -233,7 +241,8 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     };
     // Only on the unit lattice: the coarser lattices are the cheap fallbacks after it.
     if (step != 1.0 || Clock::now() > deadline ||
-        (!progressive(false) && !(marginsFeasible && progressive(true)))) {
+        (!progressive(false) &&
+         !(!sep.empty() && (cls > 0 || marginStart()) && progressive(true)))) {
       if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
       return {};
     }
@@ -481,7 +490,14 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
                     found->area, found->k, next->area, next->k);
       opt.log(line);
     }
-    if (next->area < found->area) found = std::move(next);
+    if (next->area >= found->area) continue;
+    const int below = found->k;
+    found = std::move(next);
+    // The half step below, as on the way up (hand_lowres edge-rel 0.05: poor at scale 1,
+    // nothing at 2, 3307 quads at 4 and 1750 at 2.83).
+    if (top - 1 > below && secondsSince(t0) <= 3 * opt.timeLimit)
+      if (std::optional<Found> lower = attempt(top - 1, false))
+        if (lower->area < found->area) found = std::move(lower);
   }
   if (found) {
     st.scaleSteps = found->k;
