@@ -6,7 +6,8 @@ and ../shared/meshes (skipped when absent). Median of several runs, peak memory 
 
   python3 bench/run.py [--runs 5] [--rmiq build/cli/rmiq] [--only NAME ...] [--jobs JOB ...]
 
-A job is a command template; later pipeline stages add theirs to JOBS below. In a template
+A job is a command template (JOBS below); the remesh jobs run only when named, e.g.
+  python3 bench/run.py --runs 3 --only rocker-arm botijo igea --jobs remesh-0.05 remesh-0.2 In a template
 {mesh} is the input mesh, {work} a scratch folder, {rmiq} the binary. Each job that writes a
 --report gets its per-stage times from the report's `stages` list.
 """
@@ -29,7 +30,16 @@ JOBS = {
     "read+validate": ([], "{rmiq} info {mesh} --report {work}/report.json -q"),
     "check-quads": (["{rmiq} tri2quad {mesh} -o {work}/quads.obj"],
                     "{rmiq} check {work}/quads.obj --ref {mesh} --report {work}/report.json -q --samples 20000"),
+    # Stage 3 alone (issue: the relaxed solve of the ROCKERARM-size mesh under 1 s).
+    "param-relaxed": ([], "{rmiq} param {mesh} -o {work}/map.obj --edge-rel 0.05 --report {work}/report.json -q"),
 }
+# End to end at every size of the reliability table (issue 7: rocker-arm, botijo, igea).
+for _size in ("0.01", "0.025", "0.05", "0.1", "0.2"):
+    JOBS[f"remesh-{_size}"] = ([], "{rmiq} remesh {mesh} -o {work}/out.obj --edge-rel " + _size +
+                               " --time-limit 10 --report {work}/report.json -q")
+JOBS["remesh-layout"] = ([], "{rmiq} remesh {mesh} -o {work}/out.obj --layout --time-limit 10 "
+                         "--report {work}/report.json -q")
+DEFAULT_JOBS = ["read+validate", "check-quads"]
 
 
 def run_once(cmd):
@@ -115,6 +125,7 @@ if __name__ == "__main__":
     parser.add_argument("--rmiq", type=Path, default=ROOT / "build" / "cli" / "rmiq")
     parser.add_argument("--out", default=str(ROOT / "bench" / "results"))
     parser.add_argument("--only", nargs="*", help="mesh names to run (default: all)")
-    parser.add_argument("--jobs", nargs="*", default=list(JOBS), choices=list(JOBS))
+    parser.add_argument("--jobs", nargs="*", default=DEFAULT_JOBS, choices=list(JOBS),
+                        help="default: " + " ".join(DEFAULT_JOBS) + "; also param-relaxed, remesh-SIZE, remesh-layout")
     ARGS = parser.parse_args()
     sys.exit(main())

@@ -129,11 +129,16 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
   std::set<std::string> seen;
   size_t before = 0;  // rows of the earlier rounds
   ActiveFaces active;
+  // The equalities are eliminated once for all rounds (Input_wheel edge-rel 0.05: the
+  // elimination of its 6638 integer and 2 x 3888 free variables was part of every round).
+  const ReducedGrid red(g, qp);
+  std::vector<solver::LinearRow> reducedRows;  // st.rows in the reduced variables
   for (int round = 0; round <= opt.maxRounds; ++round) {
-    const solver::QpResult r = solveRelaxation(g, st.rows, {}, qp, &active);
+    const solver::QpResult r = solveRelaxation(red, reducedRows, {}, qp, &active);
     if (r.status != solver::QpStatus::Optimal) {
       st.relaxationFeasible = false;
       st.rows.resize(before);  // the last round's separators made it infeasible: drop them
+      reducedRows.resize(before);
       st.pairs = static_cast<Index>(before);
       break;
     }
@@ -160,6 +165,7 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
     Index newRows = 0;
     for (Separator& s : separatorConstraints(g, r.x, paths, opt.diagonalThreshold)) {
       if (!seen.insert(s.key).second) continue;
+      reducedRows.push_back(red.toReduced(s.row));
       st.rows.push_back(std::move(s.row));
       ++st.pairs, ++newRows;
       added = true;
