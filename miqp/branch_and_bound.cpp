@@ -87,101 +87,116 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
-  // it by up to step/2 times their coefficients. The fallback of progressive rounding asks
-  // the relaxations for that much more (a margin) on the integers of the class being rounded
-  // that are not fixed yet, so rounding them keeps every separator. The coefficients are those
-  // of the branch variables (the row in the reduced variables): the implied integers move with
-  // them. Margins are a fallback only: a path across a few cut arcs has several such terms,
-  // and the relaxation with their margins stretched the whole map so far that rounding the
-  // cones then broke the orientation constraints of slivers (bunny edge-rel 0.1: 4257 quads
-  // for about 93 asked, against 141 without margins; fertility 0.05: valid at scale 1 only
-  // without them).
-  std::vector<char> isFixed(g.numVariables(), 0);
-  std::vector<int> classY(red.numReduced(), -1);
-  for (size_t i = 0; i < red.branchVariables.size(); ++i)
-    classY[red.sub.freeOf[red.branchVariables[i]]] = red.branchClass[i];
-  auto withMargin = [&](int cls) {
+  // it by up to step/2 times their coefficients, so a relaxation with that much more (a
+  // margin) on the integers not fixed yet keeps every separator through the rounding. The
+  // coefficients are those of the branch variables (the row in the reduced variables): the
+  // implied integers move with them. A class is rounded all at once from the plain relaxation
+  // first, then progressively, then both from the relaxation with margins (each a fallback): a
+  // path across a few cut arcs has several such terms, and the margins can stretch the whole
+  // map so far that rounding then breaks the orientation constraints of slivers (bunny
+  // edge-rel 0.1: 4257 quads for about 93 asked with margins first, 141 plain first), while
+  // elsewhere only the margins round at the requested size (fandisk 0.2: 66 quads at scale 1
+  // with margins, 995 at scale 4 without).
+  std::vector<char> isFixed(g.numVariables(), 0), isBranchY(red.numReduced(), 0);
+  for (Index k : red.branchVariables) isBranchY[red.sub.freeOf[k]] = 1;
+  auto withMargin = [&] {
     std::vector<char> fixedY(red.numReduced(), 0);
     for (Index k : red.branchVariables)
       if (isFixed[k]) fixedY[red.sub.freeOf[k]] = 1;
     std::vector<solver::LinearRow> rows = sep;
     for (solver::LinearRow& row : rows)
       for (auto [j, b] : row.terms)
-        if (classY[j] == cls && !fixedY[j]) row.rhs += 0.5 * step * std::fabs(b);
+        if (isBranchY[j] && !fixedY[j]) row.rhs += 0.5 * step * std::fabs(b);
     return rows;
-  };
-  // The relaxation with the margins of class 0, solved when progressive rounding needs it.
-  std::optional<solver::Vector> xMargin;
-  bool marginsTried = false;
-  auto marginStart = [&]() -> const std::optional<solver::Vector>& {
-    if (!marginsTried && !sep.empty()) {
-      marginsTried = true;
-      const solver::QpResult r0 = solveRelaxation(red, withMargin(0), {}, qp, active);
-      if (log)
-        log(std::string("round: separators with rounding margin, relaxation ") +
-            solver::toString(r0.status));
-      if (feasible(r0)) xMargin = r0.x;
-    }
-    return xMargin;
   };
   for (int cls = 0; cls < 3; ++cls) {
     const Fixes beforeClass = fixes;
     const solver::Vector xBeforeClass = x;
-    std::vector<std::pair<double, Index>> order;
-    for (size_t i = 0; i < red.branchVariables.size(); ++i) {
-      if (red.branchClass[i] != cls) continue;
-      const double v = x[red.branchVariables[i]];
-      order.emplace_back(std::fabs(v - roundTo(v)), red.branchVariables[i]);
-    }
-    std::sort(order.begin(), order.end());
-    // Chunks of the class are fixed at once; a chunk that implies a non-integer value is
-    // redone variable by variable (one elimination per trial).
-    for (size_t begin = 0; begin < order.size(); begin += 32) {
-      const size_t end = std::min(order.size(), begin + 32);
-      Fixes trial = fixes;
-      for (size_t i = begin; i < end; ++i)
-        trial.emplace_back(order[i].second, roundTo(x[order[i].second]));
-      if (!integerConflict(red, trial)) {
-        fixes = std::move(trial);
-        continue;
+    // The variables of the class, closest to the lattice first (at the point xs).
+    auto orderAt = [&](const solver::Vector& xs) {
+      std::vector<std::pair<double, Index>> order;
+      for (size_t i = 0; i < red.branchVariables.size(); ++i) {
+        if (red.branchClass[i] != cls) continue;
+        const double v = xs[red.branchVariables[i]];
+        order.emplace_back(std::fabs(v - roundTo(v)), red.branchVariables[i]);
       }
-      for (size_t i = begin; i < end; ++i) {
-        const Index k = order[i].second;
-        const double v = x[k], nearV = roundTo(v), farV = nearV > v ? nearV - step : nearV + step;
-        bool done = false;
-        for (double c : {nearV, farV, 2 * nearV - farV, 2 * farV - nearV}) {
-          fixes.emplace_back(k, c);
-          if (!integerConflict(red, fixes)) {
-            done = true;
-            break;
+      std::sort(order.begin(), order.end());
+      return order;
+    };
+    const std::vector<std::pair<double, Index>> order = orderAt(x);
+    // fixes = beforeClass + the class rounded at xs. Chunks are fixed at once; a chunk that
+    // implies a non-integer value is redone variable by variable (one elimination per trial).
+    // False if some variable has no nearby value that implies only integers.
+    auto roundClassAt = [&](const solver::Vector& xs) {
+      fixes = beforeClass;
+      for (const auto& [d, k] : order) isFixed[k] = 0;
+      const std::vector<std::pair<double, Index>> ord = orderAt(xs);
+      for (size_t begin = 0; begin < ord.size(); begin += 32) {
+        const size_t end = std::min(ord.size(), begin + 32);
+        Fixes trial = fixes;
+        for (size_t i = begin; i < end; ++i)
+          trial.emplace_back(ord[i].second, roundTo(xs[ord[i].second]));
+        if (!integerConflict(red, trial)) {
+          fixes = std::move(trial);
+          continue;
+        }
+        for (size_t i = begin; i < end; ++i) {
+          const Index k = ord[i].second;
+          const double v = xs[k], nearV = roundTo(v),
+                       farV = nearV > v ? nearV - step : nearV + step;
+          bool done = false;
+          for (double c : {nearV, farV, 2 * nearV - farV, 2 * farV - nearV}) {
+            fixes.emplace_back(k, c);
+            if (!integerConflict(red, fixes)) {
+              done = true;
+              break;
+            }
+            fixes.pop_back();
           }
-          fixes.pop_back();
-        }
-        if (!done) {
-          if (log)
-            log("round: class " + std::to_string(cls) + " variable " + std::to_string(k) +
-                ": every nearby value implies a non-integer (step " +
-                std::to_string(static_cast<int>(step)) + ")");
-          return {};
+          if (!done) {
+            if (log)
+              log("round: class " + std::to_string(cls) + " variable " + std::to_string(k) +
+                  ": every nearby value implies a non-integer (step " +
+                  std::to_string(static_cast<int>(step)) + ")");
+            return false;
+          }
         }
       }
-    }
-    for (auto [k, v] : fixes) isFixed[k] = 1;
-    const solver::QpResult r = solveRelaxation(red, sep, fixes, qp, active);
-    if (log) {
-      std::string why;
-      if (!feasible(r)) {
-        why = ": " + std::to_string(violatedDeterminedRows(red, fixes, red.orientationRows)) +
-              " orientation rows and " + std::to_string(violatedDeterminedRows(red, fixes, sep)) +
-              " separators fixed by the rounding are violated";
+      for (auto [k, v] : fixes) isFixed[k] = 1;
+      return true;
+    };
+    auto allAtOnce = [&](const solver::Vector& xs, bool margins) {
+      if (!roundClassAt(xs)) return false;
+      const std::vector<solver::LinearRow> rows = margins ? withMargin() : sep;
+      const solver::QpResult r = solveRelaxation(red, rows, fixes, qp, active);
+      if (log) {
+        std::string why;
+        if (!feasible(r))
+          why = ": " + std::to_string(violatedDeterminedRows(red, fixes, red.orientationRows)) +
+                " orientation rows and " + std::to_string(violatedDeterminedRows(red, fixes, rows)) +
+                " separators fixed by the rounding are violated";
+        log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
+            (margins ? ", with margins" : "") + "), relaxation " + solver::toString(r.status) +
+            why);
       }
-      log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
-          "), relaxation " + solver::toString(r.status) + why);
-    }
-    if (feasible(r)) {
+      if (!feasible(r)) return false;
       x = r.x;
-      continue;
-    }
+      return true;
+    };
+    if (allAtOnce(x, false)) continue;
+    // The relaxation with margins for every integer not fixed yet (before this class).
+    std::optional<solver::Vector> xMargin;
+    auto solveWithMargins = [&] {
+      if (sep.empty()) return false;
+      fixes = beforeClass;
+      for (const auto& [d, k] : order) isFixed[k] = 0;
+      const solver::QpResult rm = solveRelaxation(red, withMargin(), fixes, qp, active);
+      if (log)
+        log("round: class " + std::to_string(cls) + ": separators with rounding margin, " +
+            "relaxation " + solver::toString(rm.status));
+      if (feasible(rm)) xMargin = rm.x;
+      return xMargin.has_value();
+    };
     // All at once failed: fix the class progressively, a chunk of the variables closest to the
     // lattice at a time with a re-solve after each, so the rest can make room. A chunk that
     // makes the relaxation infeasible is retried at a quarter of its size; a single variable
@@ -189,7 +204,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     // with the plain separators (every re-solve keeps them), then with rounding margins.
     auto progressive = [&](bool margins) {
       fixes = beforeClass;
-      x = cls == 0 && margins ? *xMargin : xBeforeClass;
+      x = margins ? *xMargin : xBeforeClass;
       for (const auto& [d, k] : order) isFixed[k] = 0;
       std::vector<Index> open;
       for (const auto& [d, k] : order) open.push_back(k);
@@ -209,7 +224,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
           if (integerConflict(red, t)) return false;
           for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 1;
           const solver::QpResult rr =
-              solveRelaxation(red, margins ? withMargin(cls) : sep, t, qp, active);
+              solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
           if (feasible(rr)) {
             x = rr.x;
             return true;
@@ -239,10 +254,11 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
             " relaxations)");
       return true;
     };
-    // Only on the unit lattice: the coarser lattices are the cheap fallbacks after it.
-    if (step != 1.0 || Clock::now() > deadline ||
-        (!progressive(false) &&
-         !(!sep.empty() && (cls > 0 || marginStart()) && progressive(true)))) {
+    // Progressive only on the unit lattice: the coarser lattices are the cheap fallbacks.
+    const bool unit = step == 1.0 && Clock::now() <= deadline;
+    if (unit && progressive(false)) continue;
+    if (solveWithMargins() && allAtOnce(*xMargin, true)) continue;
+    if (!unit || !xMargin || !progressive(true)) {
       if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
       return {};
     }
