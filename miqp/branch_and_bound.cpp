@@ -168,18 +168,23 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     auto allAtOnce = [&](const solver::Vector& xs, bool margins) {
       if (!roundClassAt(xs)) return false;
       const std::vector<solver::LinearRow> rows = margins ? withMargin() : sep;
-      const solver::QpResult r = solveRelaxation(red, rows, fixes, qp, active);
+      // Rows the rounding determines completely and violates (a triangle of three rounded
+      // singular vertices turned over, two of them on one grid point) make the relaxation
+      // infeasible: no solve then (Input_wheel: hundreds of them, 10 s per solve).
+      const Index badOrientation = violatedDeterminedRows(red, fixes, red.orientationRows),
+                  badSeparators = violatedDeterminedRows(red, fixes, rows);
+      const bool determinedBad = badOrientation != 0 || badSeparators != 0;
+      const solver::QpResult r =
+          determinedBad ? solver::QpResult{} : solveRelaxation(red, rows, fixes, qp, active);
       if (log) {
-        std::string why;
-        if (!feasible(r))
-          why = ": " + std::to_string(violatedDeterminedRows(red, fixes, red.orientationRows)) +
-                " orientation rows and " + std::to_string(violatedDeterminedRows(red, fixes, rows)) +
-                " separators fixed by the rounding are violated";
+        const std::string why = ": " + std::to_string(badOrientation) + " orientation rows and " +
+                                std::to_string(badSeparators) +
+                                " separators fixed by the rounding are violated";
         log("round: class " + std::to_string(cls) + " fixed (step " + std::to_string(step) +
-            (margins ? ", with margins" : "") + "), relaxation " + solver::toString(r.status) +
-            why);
+            (margins ? ", with margins" : "") + "), relaxation " +
+            (determinedBad ? "not solved" : solver::toString(r.status)) + (feasible(r) ? "" : why));
       }
-      if (!feasible(r)) return false;
+      if (determinedBad || !feasible(r)) return false;
       x = r.x;
       return true;
     };
@@ -472,15 +477,20 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     f.area = parametricArea(f.problem.cornerUV(r.best.x));
     return f;
   };
-  auto tooLarge = [&](int k) { return area * scaleOf(k) * scaleOf(k) > opt.maxQuads; };
+  auto tooLarge = [&](int k) {
+    return area * scaleOf(k) * scaleOf(k) > opt.maxQuads || scaleOf(k) > opt.maxScale * (1 + 1e-9);
+  };
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
     if (tooLarge(k)) {
       out.message += (out.message.empty() ? "" : "; ") +
-                     std::string("a valid map would need more than ") +
-                     std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
-                     std::to_string(scaleOf(k)) + ")";
+                     (scaleOf(k) > opt.maxScale * (1 + 1e-9)
+                          ? "no valid map up to the scale limit " + std::to_string(opt.maxScale)
+                          : std::string("a valid map would need more than ") +
+                                std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
+                                std::to_string(scaleOf(k)) + ")");
+      out.stats.scaleLimitReached = scaleOf(k) > opt.maxScale * (1 + 1e-9);
       break;
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);

@@ -14,6 +14,7 @@
 // the bound.
 #pragma once
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct MiqpOptions {
   // doublings, until a result is not poor, and keeps the one of the least area.
   double poorAreaRatio = 4;
   int poorIncumbentSteps = 3;
+  // The heuristic stops (no valid map, stats.scaleLimitReached) before a scale above this
+  // (absolute, as problem.scale); the remesher's run with sharp features uses it.
+  double maxScale = std::numeric_limits<double>::infinity();
   double maxQuads = 3e6;  // the heuristic stops (no valid map) before a scale needing more quads //
                           // primal heuristic: s = 2^k, k <= this
   std::function<void(const std::string&)>
@@ -61,8 +65,9 @@ struct MiqpStats {
   Index integerVariables = 0, orientationRows = 0, separatorRows = 0;
   double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
-  int scaleSteps = 0;         // 2^(k/2) is the scale of the result (1 = the requested size)
-  std::string stop = "none";  // optimal | gap | node_limit | time_limit | stall | heuristic
+  int scaleSteps = 0;              // 2^(k/2) is the scale of the result (1 = the requested size)
+  std::string stop = "none";       // optimal | gap | node_limit | time_limit | stall | heuristic
+  bool scaleLimitReached = false;  // no valid map below MiqpOptions::maxScale
 };
 
 struct IntegerGridMap {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "field/singularities.h"
 #include "mesh/connectivity.h"
@@ -67,7 +68,9 @@ double meanEdgeLength(const PolyMesh& q) {
 
 namespace {
 
-RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
+// sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
+RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
+                        double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
   RemeshStats& st = out.stats;
   Timer timer(st, opt);
@@ -81,6 +84,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   const field::FeatureGraph features = timer.run("features", [&] {
     return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
   });
+  const double maxScale =
+      std::min(opt.miqp.maxScale,
+               features.sharpEdges > 0 ? sharpScaleLimit : std::numeric_limits<double>::infinity());
   field::CrossField cross = timer.run("field", [&] {
     return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
                                  : field::crossFieldFromDirections(mesh, opt.userField);
@@ -188,6 +194,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   st.separators = static_cast<Index>(sep.rows.size());
   st.separatorRounds = sep.rounds;
   st.separatorStartScale = startScale;
+  if (startScale > maxScale * (1 + 1e-9)) {
+    st.scaleLimitReached = true;
+    out.message = "the singular vertices need a grid " + std::to_string(startScale) +
+                  "x finer than asked, above the limit " + std::to_string(maxScale);
+    return out;
+  }
 
   // ---- stages 6-9, at a larger scale again while the quads fold on the surface ----
   // The map is valid by construction, but a coarse quad's straight edges can cut a curved
@@ -195,6 +207,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
   // the surface; a finer grid follows the surface more closely, so the attempt is repeated
   // with sqrt 2 times the density until the quad mesh verifies.
   miqp::MiqpOptions mo = opt.miqp;
+  mo.maxScale = maxScale;
   mo.problem.scale = startScale;
   mo.problem.alpha = opt.alpha;
   if (useE3) mo.problem.e3 = &e3;
@@ -202,6 +215,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, sep.rows, mo); });
     if (!out.integer.valid) {
       out.message = "no valid integer-grid map: " + out.integer.message;
+      st.scaleLimitReached = out.integer.stats.scaleLimitReached;
       return out;
     }
     st.scale = out.integer.problem.scale;
@@ -293,6 +307,10 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt) {
     if (static_cast<double>(out.quads.numFaces()) * 2 > opt.miqp.maxQuads)
       break;  // refining would exceed the quad budget
     mo.problem.scale = out.integer.problem.scale * std::sqrt(2.0);
+    if (mo.problem.scale > maxScale * (1 + 1e-9)) {
+      st.scaleLimitReached = true;
+      break;
+    }
   }
   out.integer.problem = {};  // large, not needed by callers
   return out;
@@ -311,8 +329,11 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   std::string first;
   RemeshResult withFeatures;
   bool noisy = false;  // the first run stopped at the noise test (skipNoisySharpEdges)
+  const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
+                                ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
+                                : std::numeric_limits<double>::infinity();
   try {
-    withFeatures = remeshOnce(mesh, opt);
+    withFeatures = remeshOnce(mesh, opt, sharpLimit);
     RemeshResult& r = withFeatures;
     // Valid, but only on a grid far finer than asked (the feature corners left no rounding
     // at the requested size): the run without sharp edges is tried too, and the coarser of
@@ -345,6 +366,13 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     if (withFeatures.valid) return withFeatures;
     if (!noisy) throw;
     without = e.what();
+  }
+  if (!noisy && !r.valid && withFeatures.stats.scaleLimitReached) {
+    // Without the sharp edges no valid map either: with them past the limit after all.
+    RemeshResult k = remeshOnce(mesh, opt);
+    if (k.valid) return k;
+    if (!k.message.empty()) k.message += " (also without sharp features: " + without + ")";
+    return k;
   }
   if (noisy && !r.valid) {
     // Without the noisy sharp edges no valid map was found: with them after all (plane_holes

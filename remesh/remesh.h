@@ -80,8 +80,10 @@ struct RemeshOptions {
   // When the result does not verify with detected sharp edges, run once more without them
   // (stats.sharpFeaturesDropped tells).
   bool dropFeaturesOnFailure = true;
-  // ... and also when the result with them needed a grid more than this many times finer
-  // than requested (then the coarser valid result of the two is returned).
+  // ... and also when the result with them would need a grid more than this many times
+  // finer than requested: that run stops there (miqp.maxScale), the run without them follows,
+  // and only if that fails too the run with them continues past it (Input_wheel: 1170
+  // feature vertices, no valid rounding with them up to scale 11 after 120 s).
   double maxScaleWithFeatures = 4.0;
   // When the relaxed stage released the sharp lines as noise, go straight to the run without
   // sharp edges (their vertices would only be extra integer points); if that run fails, the
@@ -128,7 +130,10 @@ struct RemeshStats {
   int refineLevels = 0;       // 1:4 subdivisions of M_int by stage 7 (0: not refined)
   std::string energy = "E4";  // of stage 6
   bool sharpFeaturesDropped = false;  // the result is from the run without detected sharp edges
-  bool onInspectionSurface = false;   // quads placed and checked on options.inspectionSurface
+  // The run stopped at options.miqp.maxScale without a valid result (the run with detected
+  // sharp edges is limited to maxScaleWithFeatures before the run without them).
+  bool scaleLimitReached = false;
+  bool onInspectionSurface = false;  // quads placed and checked on options.inspectionSurface
   int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
   double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;

@@ -21,14 +21,14 @@ class NormalMatrix {
   const SparseMatrix& assemble(const Vector& w);
 
  private:
-  SparseMatrix m_;                   // pattern of the lower triangle of H + C^T C
-  std::vector<double> hValues_;      // H on that pattern
-  std::vector<int> rowStart_;        // per row of C: its terms in cols_/vals_
-  std::vector<int> cols_;            // column of each term, ascending within a row
-  std::vector<double> vals_;         // coefficient of each term
-  std::vector<int> slot_;            // per pair (a >= b) of terms of a row, in row order
-  bool generic_ = false;             // too many pairs: Eigen's product every time
-  SparseMatrix h_, c_;               // ... of these
+  SparseMatrix m_;               // pattern of the lower triangle of H + C^T C
+  std::vector<double> hValues_;  // H on that pattern
+  std::vector<int> rowStart_;    // per row of C: its terms in cols_/vals_
+  std::vector<int> cols_;        // column of each term, ascending within a row
+  std::vector<double> vals_;     // coefficient of each term
+  std::vector<int> slot_;        // per pair (a >= b) of terms of a row, in row order
+  bool generic_ = false;         // too many pairs: Eigen's product every time
+  SparseMatrix h_, c_;           // ... of these
 };
 
 }  // namespace rmiq::solver
