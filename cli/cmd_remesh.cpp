@@ -67,6 +67,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
   j["cone_quarter_moves"] = s.coneQuarterMoves;
   j["on_inspection_surface"] = s.onInspectionSurface;
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
+  j["scale_limit_reached"] = s.scaleLimitReached;
   j["energy"] = s.energy;
   j["refine_levels"] = s.refineLevels;
   j["folded_before_untangling"] = s.foldedBeforeUntangling;
