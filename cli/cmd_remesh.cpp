@@ -25,6 +25,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
   j["cones"] = s.cones;
   j["feature_vertices"] = s.featureVertices;
   j["feature_edges"] = s.featureEdges;
+  j["sharp_edges"] = s.sharpEdges;
   j["orientation_constraints"] = s.relaxedOrientationRows;
   j["flipped_unconstrained"] = s.relaxedFlipsUnconstrained;
   j["decimated_vertices"] = s.decimatedVertices;

@@ -109,6 +109,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
   st.cones = static_cast<Index>(sing.cones.size());
   st.featureVertices = static_cast<Index>(sing.featureVertices.size());
   st.featureEdges = static_cast<Index>(features.edges.size());
+  st.sharpEdges = features.sharpEdges;
 
   // ---- stage 3: relaxed map ----
   param::RelaxedOptions ro = opt.relaxed;
@@ -335,12 +336,16 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   try {
     withFeatures = remeshOnce(mesh, opt, sharpLimit);
     RemeshResult& r = withFeatures;
-    // Valid, but only on a grid far finer than asked (the feature corners left no rounding
-    // at the requested size): the run without sharp edges is tried too, and the coarser of
-    // the two valid results is returned.
-    const bool farTooFine = r.valid && r.stats.scale > opt.maxScaleWithFeatures;
+    // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
+    // feature corners left no rounding at the requested size, or only a stretched one): the
+    // run without sharp edges is tried too, and the coarser of the two valid results is
+    // returned (fandisk edge-rel 0.1: 2012 quads with them at scale 4, 112 without).
+    const double s = opt.maxScaleWithFeatures;
+    const bool farTooFine =
+        r.valid && (r.stats.scale > s || (r.stats.requestedQuads > 0 &&
+                                          r.quads.numFaces() > s * s * r.stats.requestedQuads));
     if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
-        r.stats.featureEdges == 0)
+        r.stats.sharpEdges == 0)  // without detection the run would be the same
       return r;
     first =
         r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;

@@ -81,9 +81,11 @@ struct RemeshOptions {
   // (stats.sharpFeaturesDropped tells).
   bool dropFeaturesOnFailure = true;
   // ... and also when the result with them would need a grid more than this many times
-  // finer than requested: that run stops there (miqp.maxScale), the run without them follows,
-  // and only if that fails too the run with them continues past it (Input_wheel: 1170
-  // feature vertices, no valid rounding with them up to scale 11 after 120 s).
+  // finer than requested, or has more than its square times the requested quads (then the
+  // coarser valid result of the two runs is returned); the run with them stops at that scale
+  // (miqp.maxScale), the run without them follows, and only if that fails too the run with them
+  // continues past it (Input_wheel: 1170 feature vertices, no valid rounding with them up to scale
+  // 11 after 120 s).
   double maxScaleWithFeatures = 4.0;
   // When the relaxed stage released the sharp lines as noise, go straight to the run without
   // sharp edges (their vertices would only be extra integer points); if that run fails, the
@@ -113,6 +115,7 @@ struct RemeshOptions {
 struct RemeshStats {
   Index inputVertices = 0, inputFaces = 0;
   Index cones = 0, featureVertices = 0, featureEdges = 0;
+  Index sharpEdges = 0;  // of featureEdges, those detected by the dihedral angle
   Index splitCones = 0, coneQuarterMoves = 0;  // field::Singularities::splitCones / quarterMoves
   Index relaxedFlipsUnconstrained = 0, relaxedOrientationRows = 0;
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
