@@ -189,6 +189,10 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       return true;
     };
     if (allAtOnce(x, false)) continue;
+    if (Clock::now() > deadline) {  // the fallbacks cost several relaxations each
+      if (log) log("round: class " + std::to_string(cls) + ": out of time for the fallbacks");
+      return {};
+    }
     // The relaxation with margins for every integer not fixed yet (before this class).
     std::optional<solver::Vector> xMargin;
     auto solveWithMargins = [&] {

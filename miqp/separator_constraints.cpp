@@ -134,7 +134,17 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
   const ReducedGrid red(g, qp);
   std::vector<solver::LinearRow> reducedRows;  // st.rows in the reduced variables
   for (int round = 0; round <= opt.maxRounds; ++round) {
-    const solver::QpResult r = solveRelaxation(red, reducedRows, {}, qp, &active);
+    // Without separators the relaxation's minimum is M_- itself (E4 = 0 there, and it is
+    // feasible; the anchors only translate components, which moves no difference the search
+    // measures): no solve (Input_wheel edge-rel 0.05: two relaxations of about 15 s each, at
+    // the requested scale and again at the start scale).
+    solver::QpResult r;
+    if (reducedRows.empty()) {
+      r.status = solver::QpStatus::Optimal;
+      r.x = g.domainX;
+    } else {
+      r = solveRelaxation(red, reducedRows, {}, qp, &active);
+    }
     if (r.status != solver::QpStatus::Optimal) {
       st.relaxationFeasible = false;
       st.rows.resize(before);  // the last round's separators made it infeasible: drop them
