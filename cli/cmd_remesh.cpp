@@ -149,6 +149,9 @@ Runner addRemeshCommand(CLI::App& app) {
                   "Start the search at a larger scale when the relaxation has more close cone "
                   "pairs than this per singular vertex")
       ->capture_default_str();
+  sub->add_option("--max-separators", args->options.maxSeparatorPairs,
+                  "... or more than this many in all")
+      ->capture_default_str();
   sub->add_option("--diagonal-separators", args->options.diagonalSeparators,
                   "Also separate a close cone pair on its smaller axis when that is at least this "
                   "(grid units; e.g. 0.5): coarser results on some meshes, off by default");

@@ -102,14 +102,16 @@ Index singularCount(const decimate::DecimatedMap& minus) {
   return n;
 }
 
-// The smallest s = 2^(k/2) at which at most maxPairsPerSingular * (singular vertices) of the
+// The smallest s = 2^(k/2) at which at most maxPairsPerSingular * (singular vertices) (and at
+// most maxPairs) of the
 // paths stay shorter than the radius: the relaxation scales linearly with the problem's scale
 // (the orientation epsilon too), so a path of length l at scale 1 has length s l at scale s.
 double densityScale(const decimate::DecimatedMap& minus,
                     const std::vector<separate::ConePath>& paths,
                     const SeparatorStageOptions& opt) {
   const auto budget = static_cast<size_t>(
-      std::max(1.0, std::floor(opt.maxPairsPerSingular * singularCount(minus))));
+      std::max(1.0, std::min(static_cast<double>(opt.maxPairs),
+                             std::floor(opt.maxPairsPerSingular * singularCount(minus)))));
   if (paths.size() <= budget) return 1;
   std::vector<double> length;
   for (const separate::ConePath& p : paths) length.push_back(p.length);

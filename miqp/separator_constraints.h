@@ -48,6 +48,11 @@ struct SeparatorStageOptions {
   // 100 s). Measured: 4 started fertility 0.1 / 0.2, bunny 0.2 and face 0.2 at needlessly
   // large scales (735 / 749 / 242 / 171 quads; with 8: 373 / 400 / 120 / 87).
   double maxPairsPerSingular = 8.0;
+  // ... and at most this many in all: every row is dense in the reduced variables of a large
+  // problem (Input_wheel edge-rel 0.05: 11504 rows of round 0 at start scale 2.83, each of
+  // hundreds of terms; the separator stage then took 80 s and a relaxation of the search
+  // over 15 s). plane_holes 0.05 has 2501, the other meshes of the corpus fewer than 700.
+  Index maxPairs = 3000;
   // separatorConstraints: rows on both axes from this smaller component (off by default)
   double diagonalThreshold = std::numeric_limits<double>::infinity();
   std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)

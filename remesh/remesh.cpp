@@ -181,6 +181,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
       so.search = opt.separatorSearch;
       so.maxRounds = opt.maxSeparatorRounds;
       so.maxPairsPerSingular = opt.maxSeparatorPairsPerSingular;
+      so.maxPairs = opt.maxSeparatorPairs;
       so.diagonalThreshold = opt.diagonalSeparators;
       so.log = opt.miqp.log;
       for (;;) {
@@ -189,6 +190,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
             miqp::computeSeparators(minus, miqp::buildGridProblem(minus, po), so, opt.miqp.qp);
         if (s.scale <= 1) return s;
         startScale *= s.scale;
+        if (startScale > maxScale * (1 + 1e-9)) return s;  // over the limit: stopped below
       }
     });
   }

@@ -66,6 +66,7 @@ struct RemeshOptions {
   // More close pairs than this per singular vertex: the search starts at a larger scale
   // (miqp::SeparatorStageOptions::maxPairsPerSingular)
   double maxSeparatorPairsPerSingular = 8.0;
+  Index maxSeparatorPairs = 3000;  // ... and in all (SeparatorStageOptions::maxPairs)
   // Separators on both axes for pairs whose smaller component is at least this (grid units;
   // miqp::SeparatorStageOptions::diagonalThreshold, off by default)
   double diagonalSeparators = std::numeric_limits<double>::infinity();

@@ -5,21 +5,20 @@
 #include <stdexcept>
 
 namespace rmiq::solver {
-namespace {
-constexpr double kMaxPairs = 4e7;  // 160 MB of slots
-}  // namespace
-
-NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C) {
+// Defaults: 4e7 pairs are 160 MB of slots, n = 8000 a dense accumulator of 512 MB.
+NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double maxPairs,
+                           Index maxDense) {
   const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = C;
-  const Index m = rows.rows();
-  // Memory: one slot per pair; past the cap (rows of hundreds of terms) the generic product.
+  const Index m = rows.rows(), n = H.rows();
+  // Memory: one slot per pair; past the cap (rows of hundreds of terms) a dense accumulator
+  // if n is small enough, else the generic product.
   double pairs = 0;
   for (Index r = 0; r < m; ++r) {
     const double k = static_cast<double>(rows.outerIndexPtr()[r + 1] - rows.outerIndexPtr()[r]);
     pairs += 0.5 * k * (k + 1);
   }
-  if (pairs > kMaxPairs) {
-    generic_ = true;
+  mode_ = pairs <= maxPairs ? Mode::Slots : n <= maxDense ? Mode::Dense : Mode::Generic;
+  if (mode_ == Mode::Generic) {
     h_ = H;
     c_ = C;
     return;
@@ -31,6 +30,15 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C) {
       vals_.push_back(it.value());
     }
     rowStart_[static_cast<size_t>(r) + 1] = static_cast<int>(cols_.size());
+  }
+  if (mode_ == Mode::Dense) {
+    // The pattern once (structural product), H scattered into the accumulator each time.
+    const SparseMatrix ones = C.cwiseAbs(), onesT = ones.transpose();
+    m_ = SparseMatrix(SparseMatrix(H.cwiseAbs()) + onesT * ones).triangularView<Eigen::Lower>();
+    m_.makeCompressed();
+    h_ = SparseMatrix(H.triangularView<Eigen::Lower>());
+    dense_.resize(n, n);
+    return;
   }
   // Pattern: H's lower triangle and every pair of columns that share a row of C (structural,
   // so a product that happens to cancel keeps its slot).
@@ -66,15 +74,35 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C) {
 }
 
 const SparseMatrix& NormalMatrix::assemble(const Vector& w) {
-  if (generic_) {
+  const Index m = static_cast<Index>(rowStart_.size()) - 1;
+  if (mode_ == Mode::Generic) {
     m_ = SparseMatrix(h_ + SparseMatrix(c_.transpose()) * w.asDiagonal() * c_)
              .triangularView<Eigen::Lower>();
+    return m_;
+  }
+  if (mode_ == Mode::Dense) {
+    const Index n = dense_.rows();
+    for (Index j = 0; j < n; ++j) dense_.col(j).tail(n - j).setZero();  // lower triangle
+    for (Index j = 0; j < h_.outerSize(); ++j)
+      for (SparseMatrix::InnerIterator it(h_, j); it; ++it) dense_(it.row(), j) += it.value();
+    for (Index r = 0; r < m; ++r) {
+      const int b0 = rowStart_[r], e = rowStart_[r + 1];
+      const double wr = w[r];
+      for (int b = b0; b < e; ++b) {
+        double* col = dense_.col(cols_[b]).data();
+        const double wb = wr * vals_[b];
+        for (int a = b; a < e; ++a) col[cols_[a]] += wb * vals_[a];
+      }
+    }
+    double* v = m_.valuePtr();
+    for (Index j = 0; j < m_.outerSize(); ++j)
+      for (int p = m_.outerIndexPtr()[j]; p < m_.outerIndexPtr()[j + 1]; ++p)
+        v[p] = dense_(m_.innerIndexPtr()[p], j);
     return m_;
   }
   double* v = m_.valuePtr();
   std::copy(hValues_.begin(), hValues_.end(), v);
   const int* slot = slot_.data();
-  const Index m = static_cast<Index>(rowStart_.size()) - 1;
   for (Index r = 0; r < m; ++r) {
     const int b0 = rowStart_[r], e = rowStart_[r + 1];
     const double wr = w[r];

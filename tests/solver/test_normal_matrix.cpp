@@ -28,19 +28,24 @@ TEST(NormalMatrix, EqualsHPlusCtWCOnEveryWeightVector) {
   for (Index i = 0; i < n; ++i) H.coeffRef(i, i) += 1;  // SPD, full pattern on both sides
   SparseMatrix C = randomSparse(m, n, 0.1, rng);
   C.coeffRef(3, 5) = 0.0;  // a stored zero keeps its slot and contributes nothing
-  NormalMatrix normal(H, C);
-  std::uniform_real_distribution<double> pw(1e-6, 1e6);
-  for (int trial = 0; trial < 3; ++trial) {
-    Vector w(m);
-    for (Index i = 0; i < m; ++i) w[i] = pw(rng);
-    const Eigen::MatrixXd expected =
-        Eigen::MatrixXd(H + SparseMatrix(C.transpose()) * w.asDiagonal() * C);
-    const Eigen::MatrixXd lower = Eigen::MatrixXd(normal.assemble(w));
-    for (Index j = 0; j < n; ++j)
-      for (Index i = 0; i < n; ++i) {
-        const double want = i >= j ? expected(i, j) : 0.0;  // only the lower triangle is formed
-        EXPECT_NEAR(lower(i, j), want, 1e-9 * (1 + std::fabs(want))) << i << "," << j;
-      }
+  // Slots (default limits), the dense accumulator (no slots allowed), the generic product.
+  for (const auto& [maxPairs, maxDense] :
+       {std::pair<double, Index>{4e7, 8000}, {0.0, 8000}, {0.0, 0}}) {
+    NormalMatrix normal(H, C, maxPairs, maxDense);
+    std::uniform_real_distribution<double> pw(1e-6, 1e6);
+    for (int trial = 0; trial < 3; ++trial) {
+      Vector w(m);
+      for (Index i = 0; i < m; ++i) w[i] = pw(rng);
+      const Eigen::MatrixXd expected =
+          Eigen::MatrixXd(H + SparseMatrix(C.transpose()) * w.asDiagonal() * C);
+      const Eigen::MatrixXd lower = Eigen::MatrixXd(normal.assemble(w));
+      for (Index j = 0; j < n; ++j)
+        for (Index i = 0; i < n; ++i) {
+          const double want = i >= j ? expected(i, j) : 0.0;  // only the lower triangle is formed
+          EXPECT_NEAR(lower(i, j), want, 1e-9 * (1 + std::fabs(want)))
+              << i << "," << j << " limits " << maxPairs << " " << maxDense;
+        }
+    }
   }
 }
 
@@ -52,15 +57,17 @@ TEST(NormalMatrix, RowsWithoutTermsAndEmptyHKeepTheDiagonalPattern) {
   SparseMatrix C(2, 3);  // row 0 empty, row 1 couples 0 and 2
   C.insert(1, 0) = 1;
   C.insert(1, 2) = -2;
-  NormalMatrix normal(H, C);
-  Vector w(2);
-  w << 5, 0.5;
-  const Eigen::MatrixXd M = Eigen::MatrixXd(normal.assemble(w));
-  EXPECT_DOUBLE_EQ(M(0, 0), 2.5);
-  EXPECT_DOUBLE_EQ(M(2, 0), -1.0);
-  EXPECT_DOUBLE_EQ(M(0, 2), 0.0);
-  EXPECT_DOUBLE_EQ(M(1, 1), 3.0);
-  EXPECT_DOUBLE_EQ(M(2, 2), 6.0);
+  for (double maxPairs : {4e7, 0.0}) {
+    NormalMatrix normal(H, C, maxPairs);
+    Vector w(2);
+    w << 5, 0.5;
+    const Eigen::MatrixXd M = Eigen::MatrixXd(normal.assemble(w));
+    EXPECT_DOUBLE_EQ(M(0, 0), 2.5);
+    EXPECT_DOUBLE_EQ(M(2, 0), -1.0);
+    EXPECT_DOUBLE_EQ(M(0, 2), 0.0);
+    EXPECT_DOUBLE_EQ(M(1, 1), 3.0);
+    EXPECT_DOUBLE_EQ(M(2, 2), 6.0);
+  }
 }
 
 }  // namespace
