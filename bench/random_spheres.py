@@ -10,7 +10,9 @@ time; prints a Markdown table (seed, cones, valid, quads, irregular vertices, se
                                   [--json out.json] [--keep DIR]
 
 Sharp edges are off (--no-features): 88-92 % of the random sphere's edges have a dihedral
-angle above the 35 degree feature angle, and the paper's experiment has no features.
+angle above the 35 degree feature angle, and the paper's experiment has no features. The
+field's cones are kept as they are (--dipole-edges 0): the experiment is about many cones
+(paper: 194), and the remesher's default cancels the opposite pairs of a noisy field.
 `seconds` is the wall clock of the remesh command (`timeout` kills it at --timeout).
 """
 import argparse
@@ -32,7 +34,8 @@ def run_seed(args, work, seed):
                     "--sphere-out", str(sphere), "-q"], check=True)
     cmd = ["timeout", str(args.timeout), args.rmiq, "remesh", str(rs), "-o", str(quads),
            "--edge-rel", str(args.edge_rel), "--time-limit", str(args.time_limit),
-           "--no-features", "--inspect-on", str(sphere), "--report", str(report), "-q"]
+           "--no-features", "--dipole-edges", "0", "--inspect-on", str(sphere), "--report",
+           str(report), "-q"]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     seconds = time.perf_counter() - t0
@@ -86,7 +89,7 @@ def main():
         work = Path(tmp.name)
     rows = []
     print(f"rmiq remesh randomSphere(seed) --edge-rel {args.edge_rel} --time-limit {args.time_limit} "
-          f"--no-features --inspect-on sphere (timeout {args.timeout} s)\n")
+          f"--no-features --dipole-edges 0 --inspect-on sphere (timeout {args.timeout} s)\n")
     print("| seed | cones | split | valid | quads | irregular vertices | SJ min | scale | attempts | seconds |")
     print("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
     for seed in range(args.first, args.first + args.seeds):

@@ -65,6 +65,7 @@ nlohmann::json reportJson(const remesh::RemeshResult& r, const PreparedMesh& pre
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
   j["split_cones"] = s.splitCones;
+  j["cancelled_dipoles"] = s.cancelledDipoles;
   j["cone_quarter_moves"] = s.coneQuarterMoves;
   j["on_inspection_surface"] = s.onInspectionSurface;
   j["sharp_features_dropped"] = s.sharpFeaturesDropped;
@@ -148,6 +149,10 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--max-close-pairs", args->options.maxSeparatorPairsPerSingular,
                   "Start the search at a larger scale when the relaxation has more close cone "
                   "pairs than this per singular vertex")
+      ->capture_default_str();
+  sub->add_option("--dipole-edges", args->options.singularities.dipoleEdges,
+                  "Cancel opposite cones (+1/4, -1/4) at most this many edges apart (0: keep "
+                  "the field's cones; a --field is never changed)")
       ->capture_default_str();
   sub->add_option("--max-separators", args->options.maxSeparatorPairs,
                   "... or more than this many in all")

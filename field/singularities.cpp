@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <tuple>
 
 #include "field/field_geometry.h"
 #include "mesh/error.h"
@@ -40,6 +41,72 @@ void ringHalfedges(const Connectivity& conn, Index v, std::vector<Index>& hs,
   out.clear();
   for (Index h : hs)
     if (!conn.isBoundaryHalfedge(Connectivity::prev(h))) out.push_back(Connectivity::prev(h));
+}
+
+// Opposite cones close together (q = +1 and -1 joined by a path of at most maxEdges interior
+// non-feature edges through vertices off the features and the boundary) cancel: one quarter
+// moves along the path (as in splitCones; the vertices in between get +1 and -1). Shorter
+// paths first, and of equal length the edges where the field turns least after the move.
+// Returns the changed halfedges.
+std::vector<Index> cancelDipoles(const Connectivity& conn, const FeatureGraph& features,
+                                 int maxEdges, std::vector<int>& r, std::vector<double>& delta,
+                                 std::vector<int>& q, Singularities& s) {
+  const Index nv = conn.numVertices();
+  std::vector<char> free(nv, 0);
+  for (Index v = 0; v < nv; ++v) free[v] = !conn.isBoundaryVertex(v) && features.valence[v] == 0;
+  std::vector<Index> changed;
+  auto move = [&](Index g) {  // g: b -> v, one quarter from v to b
+    const Index o = conn.opposite(g);
+    r[g] -= 1, r[o] += 1;
+    delta[g] -= kHalfPi, delta[o] += kHalfPi;
+    q[conn.to(g)] -= 1, q[conn.from(g)] += 1;
+    s.matching[g] = static_cast<std::int8_t>(((r[g] % 4) + 4) % 4);
+    s.matching[o] = static_cast<std::int8_t>(((r[o] % 4) + 4) % 4);
+    changed.push_back(g);
+  };
+  std::vector<Index> hs, ring, parent(nv, kInvalid), depth(nv, -1), visited;
+  for (int length = 1; length <= maxEdges; ++length) {
+    // Per +1 cone, the -1 cones at exactly `length` edges (breadth first), best path first.
+    std::vector<std::tuple<double, Index, Index>> pairs;  // (-sum delta, v, b)
+    std::vector<std::vector<Index>> paths;
+    for (Index v = 0; v < nv; ++v) {
+      if (!free[v] || q[v] != 1) continue;
+      visited.assign(1, v);
+      depth[v] = 0;
+      for (size_t head = 0; head < visited.size(); ++head) {
+        const Index x = visited[head];
+        if (depth[x] >= length) continue;
+        ringHalfedges(conn, x, hs, ring);
+        for (Index g : ring) {
+          const Index y = conn.from(g);
+          if (depth[y] >= 0 || !free[y] || features.isFeatureEdge[conn.edge(g)]) continue;
+          depth[y] = depth[x] + 1, parent[y] = g, visited.push_back(y);
+          if (depth[y] == length && q[y] == -1) {
+            std::vector<Index> path;
+            double turn = 0;
+            for (Index z = y; z != v; z = conn.to(parent[z]))
+              path.push_back(parent[z]), turn += delta[parent[z]];
+            pairs.emplace_back(-turn / length, v, static_cast<Index>(paths.size()));
+            paths.push_back(std::move(path));
+          }
+        }
+      }
+      for (Index x : visited) depth[x] = -1;
+    }
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& [t, v, k] : pairs) {
+      const std::vector<Index>& path = paths[static_cast<size_t>(k)];
+      const Index b = conn.from(path.front());
+      if (q[v] != 1 || q[b] != -1) continue;  // one of them cancelled already
+      bool clear = true;                      // the vertices in between are still regular
+      for (size_t i = 0; i + 1 < path.size(); ++i) clear = clear && q[conn.to(path[i])] == 0;
+      if (!clear) continue;
+      // path[0] ends at b's neighbour ... path.back() ends at v: move from v towards b
+      for (auto it = path.rbegin(); it != path.rend(); ++it) move(*it);
+      ++s.cancelledDipoles;
+    }
+  }
+  return changed;
 }
 
 // Moves quarters away from the vertices above maxQuarters (see the header). `r` and `delta` per
@@ -265,8 +332,8 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
   const std::function<int(bool)> maxQuarters = [&](bool boundary) {
     return boundary ? 1 : 4 - minValence;
   };
-  std::vector<int> planned;  // q after splitting, before the final count
-  if (options.splitCones) {
+  std::vector<int> planned;  // q after splitting and cancelling, before the final count
+  if (options.splitCones || options.dipoleEdges > 0) {
     planned.assign(nv, 0);
     bool any = false;
     for (Index v = 0; v < nv; ++v) {
@@ -276,12 +343,16 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
       planned[v] = static_cast<int>(vertexQuarters(v, boundary));
       any = any || planned[v] > maxQuarters(boundary);
     }
-    if (any) {
-      const std::vector<Index> changed = splitCones(conn, features, maxQuarters, r, delta, planned,
-                                                    s, options.refuseNonPositiveValence);
+    std::vector<Index> changed;
+    if (any && options.splitCones)
+      changed = splitCones(conn, features, maxQuarters, r, delta, planned, s,
+                           options.refuseNonPositiveValence);
+    if (options.dipoleEdges > 0)
+      for (Index g : cancelDipoles(conn, features, options.dipoleEdges, r, delta, planned, s))
+        changed.push_back(g);
+    if (!changed.empty())
       s.smoothedFaces = resmoothAngles(mesh, conn, features, field, geo, changed,
                                        options.smoothRings, s.angle, delta);
-    }
   }
   s.quarters.assign(nv, 0);
   for (Index v = 0; v < nv; ++v) {

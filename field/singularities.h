@@ -63,6 +63,12 @@ struct SingularityOptions {
   // so remesh asks for 2. Boundary vertices keep at least one quad.
   int minValence = 1;
   int smoothRings = 2;  // face rings around changed edges re-smoothed after splitting (0: none)
+  // Cancel opposite cones close together (index +1/4 and -1/4 joined by a path of at most
+  // this many interior non-feature edges, off the features and the boundary) by moving the
+  // quarter along it, then re-smooth as above; 0: off. Such dipoles are noise of the field
+  // (Input_wheel: 251 pairs one edge apart among 693 cones), and two cones an edge apart need
+  // a grid finer than that edge before rounding can keep them apart. remesh uses 2.
+  int dipoleEdges = 0;
   bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones left
 };
 
@@ -87,10 +93,11 @@ struct Singularities {
   // Per face: the cross field of these matchings: the input angles, re-smoothed around the
   // split cones (equal to the input when splitCones == 0).
   std::vector<double> angle;
-  Index splitCones = 0;     // vertices of valence < minValence (or <= 0) whose index was moved away
-  Index quarterMoves = 0;   // matchings changed by one quarter turn (edges; a path counts each)
-  Index smoothedFaces = 0;  // faces whose angle was re-smoothed
-  long quarterSum = 0;      // == 4 * chi (checked)
+  Index splitCones = 0;    // vertices of valence < minValence (or <= 0) whose index was moved away
+  Index quarterMoves = 0;  // matchings changed by one quarter turn (edges; a path counts each)
+  Index cancelledDipoles = 0;    // +1/4, -1/4 cone pairs removed (SingularityOptions::dipoleEdges)
+  Index smoothedFaces = 0;       // faces whose angle was re-smoothed
+  long quarterSum = 0;           // == 4 * chi (checked)
   long eulerCharacteristic = 0;  // V - E + F of the mesh
 };
 

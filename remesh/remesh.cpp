@@ -92,10 +92,13 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
                                  : field::crossFieldFromDirections(mesh, opt.userField);
   });
   const field::Singularities sing = timer.run("cones", [&] {
-    return field::computeMatchingsAndCones(mesh, conn, features, cross, opt.singularities);
+    field::SingularityOptions so = opt.singularities;
+    if (!opt.userField.empty()) so.dipoleEdges = 0;  // a given field's cones are the input
+    return field::computeMatchingsAndCones(mesh, conn, features, cross, so);
   });
   cross.angle = sing.angle;  // re-smoothed around split cones: the field of the matchings
   st.splitCones = sing.splitCones, st.coneQuarterMoves = sing.quarterMoves;
+  st.cancelledDipoles = sing.cancelledDipoles;
   if (opt.miqp.log && sing.splitCones)
     opt.miqp.log("cones: " + std::to_string(sing.splitCones) + " cones of valence below " +
                  std::to_string(std::max(1, opt.singularities.minValence)) + " split, " +

@@ -48,9 +48,14 @@ struct RemeshOptions {
   // <= 0) for the quad check. Measured on randomSphere(1..3) at edge-rel 0.05 on the sphere
   // (minValence 2, no smoothing): 3-4 quads per seed stayed folded after untangling, 7 of the
   // 10 at a valence-2 vertex.
+  // Opposite cones at most 2 edges apart cancel (dipoleEdges; not for a user field, whose
+  // cones are the input): on the corpus 20-50% of the cones of the smoothest field are such
+  // pairs at needle or noisy triangles (Input_wheel without sharp edges 693 -> 361 cones, igea
+  // 38 -> 20, rocker-arm 40 -> 30, bunny 44 -> 34, botijo 74 -> 68).
   field::SingularityOptions singularities = [] {
     field::SingularityOptions s;
     s.minValence = 3;
+    s.dipoleEdges = 2;
     return s;
   }();
   field::CutGraphOptions cut;
@@ -118,6 +123,7 @@ struct RemeshStats {
   Index cones = 0, featureVertices = 0, featureEdges = 0;
   Index sharpEdges = 0;  // of featureEdges, those detected by the dihedral angle
   Index splitCones = 0, coneQuarterMoves = 0;  // field::Singularities::splitCones / quarterMoves
+  Index cancelledDipoles = 0;                  // field::Singularities::cancelledDipoles
   Index relaxedFlipsUnconstrained = 0, relaxedOrientationRows = 0;
   Index decimatedVertices = 0, decimatedFaces = 0, integerCriticalSplits = 0;
   Index separators = 0;  // separator inequalities added

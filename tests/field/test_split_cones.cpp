@@ -142,3 +142,39 @@ TEST(SplitCones, MinimumValenceThreeAndLocalResmoothing) {
 
 }  // namespace
 }  // namespace rmiq::field
+
+namespace rmiq::field {
+namespace {
+
+// Opposite cones (+1/4, -1/4) at most k edges apart cancel in pairs: each cancellation
+// removes exactly two cones, the index sum stays 4 chi (Poincare-Hopf), no such pair is left
+// one edge apart, and the matchings give a consistent chart layout. randomSphere(1)'s
+// smoothest field has many such pairs (the noise of its crumpled surface).
+TEST(Dipoles, OppositeConesCloseTogetherCancelInPairs) {
+  const Stages st = stages(examples::randomSphere(1), false);
+  const Singularities plain = computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field);
+  EXPECT_EQ(plain.cancelledDipoles, 0);  // off by default in the field stage
+  for (int k : {1, 2}) {
+    SingularityOptions o;
+    o.dipoleEdges = k;
+    const Singularities s = computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
+    EXPECT_GT(s.cancelledDipoles, 0) << k;
+    EXPECT_EQ(s.cones.size() + 2 * s.cancelledDipoles, plain.cones.size()) << k;
+    EXPECT_EQ(s.quarterSum, 4 * s.eulerCharacteristic) << k;
+    Index adjacentLeft = 0;
+    for (Index h = 0; h < st.conn->numHalfedges(); ++h) {
+      if (st.conn->opposite(h) == kInvalid) continue;
+      const int a = s.quarters[st.conn->from(h)], b = s.quarters[st.conn->to(h)];
+      adjacentLeft += a * b == -1;
+    }
+    EXPECT_EQ(adjacentLeft, 0) << k;
+    const ChartLayout layout = buildCutGraph(st.mesh, *st.conn, st.features, s);
+    EXPECT_TRUE(checkChartLayout(st.mesh, *st.conn, s, layout).empty()) << k;
+    std::printf("[dipoles] randomSphere(1), %d edges: %d -> %d cones (%d pairs)\n", k,
+                static_cast<int>(plain.cones.size()), static_cast<int>(s.cones.size()),
+                static_cast<int>(s.cancelledDipoles));
+  }
+}
+
+}  // namespace
+}  // namespace rmiq::field

@@ -208,6 +208,7 @@ TEST(Remesh, RandomSphereOfThePaper) {
     remesh::RemeshOptions o = fastOptions(0.05);
     o.miqp.timeLimit = 10;
     o.features.detectSharpEdges = false;
+    o.singularities.dipoleEdges = 0;  // the paper's experiment: the field's cones as they are
     o.inspectionSurface = &sphere;
     const Timed x = run(mesh, o);
     const auto& r = x.r;
