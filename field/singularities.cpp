@@ -62,6 +62,7 @@ std::vector<Index> cancelDipoles(const Connectivity& conn, const FeatureGraph& f
     q[conn.to(g)] -= 1, q[conn.from(g)] += 1;
     s.matching[g] = static_cast<std::int8_t>(((r[g] % 4) + 4) % 4);
     s.matching[o] = static_cast<std::int8_t>(((r[o] % 4) + 4) % 4);
+    ++s.quarterMoves;
     changed.push_back(g);
   };
   std::vector<Index> hs, ring, parent(nv, kInvalid), depth(nv, -1), visited;

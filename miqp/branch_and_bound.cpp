@@ -266,6 +266,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     // Progressive only on the unit lattice: the coarser lattices are the cheap fallbacks.
     const bool unit = step == 1.0 && Clock::now() <= deadline;
     if (unit && progressive(false)) continue;
+    if (Clock::now() > deadline) return {};  // progressive used the time up
     if (solveWithMargins() && allAtOnce(*xMargin, true)) continue;
     if (!unit || !xMargin || !progressive(true)) {
       if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
@@ -488,13 +489,20 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
     if (tooLarge(k)) {
-      out.message += (out.message.empty() ? "" : "; ") +
-                     (scaleOf(k) > opt.maxScale * (1 + 1e-9)
-                          ? "no valid map up to the scale limit " + std::to_string(opt.maxScale)
-                          : std::string("a valid map would need more than ") +
-                                std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
-                                std::to_string(scaleOf(k)) + ")");
-      out.stats.scaleLimitReached = scaleOf(k) > opt.maxScale * (1 + 1e-9);
+      const bool overLimit = scaleOf(k) > opt.maxScale * (1 + 1e-9);
+      // The half step below may still be inside the limit (start 2.83, limit 4: k = 1).
+      if (k - 1 > top && !tooLarge(k - 1)) {
+        found = attempt(k - 1, false);
+        top = k - 1;
+        if (found) break;
+      }
+      out.message +=
+          (out.message.empty() ? "" : "; ") +
+          (overLimit ? "no valid map up to the scale limit " + std::to_string(opt.maxScale)
+                     : std::string("a valid map would need more than ") +
+                           std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
+                           std::to_string(scaleOf(k)) + ")");
+      out.stats.scaleLimitReached = overLimit;
       break;
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);

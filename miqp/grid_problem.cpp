@@ -469,6 +469,7 @@ GridProblem buildGridProblem(const decimate::DecimatedMap& minus, const GridProb
   }
 
   assembleFaceTerms(g, opt.alpha, opt.orientation, opt.e3);
+  g.e3 = opt.e3 != nullptr;
   {
     g.interiorQuarterTurns = param::vertexQuarterTurns(g.domainUV, g.cornerVertex(), V);
     std::vector<char> boundary(V, 0);

@@ -68,6 +68,7 @@ struct GridProblem {
   std::vector<Index> integerVariables;             // ascending
   std::vector<int> integerClass;  // 0 cone / feature vertex, 1 feature iso-value, 2 translation
   solver::Vector domainX;         // the variables of M_- itself (x scale): E4 = 0 there
+  bool e3 = false;                // the energy is E3 (options.e3), whose minimum is not M_-
   double energyConstant = 0;      // E4 = 1/2 x'Qx + c'x + energyConstant
   Index cutEdges = 0, virtualSplits = 0, featureEdges = 0;
 

@@ -136,12 +136,12 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
   const ReducedGrid red(g, qp);
   std::vector<solver::LinearRow> reducedRows;  // st.rows in the reduced variables
   for (int round = 0; round <= opt.maxRounds; ++round) {
-    // Without separators the relaxation's minimum is M_- itself (E4 = 0 there, and it is
+    // Without separators the minimum of E4 is M_- itself (E4 = 0 there, and it is
     // feasible; the anchors only translate components, which moves no difference the search
     // measures): no solve (Input_wheel edge-rel 0.05: two relaxations of about 15 s each, at
     // the requested scale and again at the start scale).
     solver::QpResult r;
-    if (reducedRows.empty()) {
+    if (reducedRows.empty() && !g.e3) {
       r.status = solver::QpStatus::Optimal;
       r.x = g.domainX;
     } else {

@@ -374,12 +374,19 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
-    if (!noisy) throw;
+    if (!noisy && !withFeatures.stats.scaleLimitReached) throw;
     without = e.what();
   }
   if (!noisy && !r.valid && withFeatures.stats.scaleLimitReached) {
     // Without the sharp edges no valid map either: with them past the limit after all.
-    RemeshResult k = remeshOnce(mesh, opt);
+    RemeshResult k;
+    try {
+      k = remeshOnce(mesh, opt);
+    } catch (const Error& e) {
+      if (r.message.empty()) throw;  // the run without them threw too
+      r.message += " (with sharp features: " + std::string(e.what()) + ")";
+      return r;
+    }
     if (k.valid) return k;
     if (!k.message.empty()) k.message += " (also without sharp features: " + without + ")";
     return k;

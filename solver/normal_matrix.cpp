@@ -54,6 +54,7 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
   m_.resize(H.rows(), H.cols());
   m_.setFromTriplets(t.begin(), t.end());  // sums duplicates: the values are H's lower part
   m_.makeCompressed();
+  std::vector<Eigen::Triplet<double>>().swap(t);  // up to 640 MB: freed before the slots
   hValues_.assign(m_.valuePtr(), m_.valuePtr() + m_.nonZeros());
   // The slot of each pair: in column cols_[b], the row cols_[a] (rows ascending in a column,
   // and a walks ascending columns, so one forward scan per b).
