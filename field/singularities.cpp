@@ -43,6 +43,20 @@ void ringHalfedges(const Connectivity& conn, Index v, std::vector<Index>& hs,
     if (!conn.isBoundaryHalfedge(Connectivity::prev(h))) out.push_back(Connectivity::prev(h));
 }
 
+// One quarter of index across halfedge g (b -> v): from v = to(g) to b = from(g). The integer
+// matching r of g goes down by one (the opposite's up), delta by a quarter turn, and the index
+// q moves with it; the sum stays 4 chi.
+void moveQuarter(const Connectivity& conn, Index g, std::vector<int>& r, std::vector<double>& delta,
+                 std::vector<int>& q, Singularities& s) {
+  const Index o = conn.opposite(g);
+  r[g] -= 1, r[o] += 1;
+  delta[g] -= kHalfPi, delta[o] += kHalfPi;
+  q[conn.to(g)] -= 1, q[conn.from(g)] += 1;
+  s.matching[g] = static_cast<std::int8_t>(((r[g] % 4) + 4) % 4);
+  s.matching[o] = static_cast<std::int8_t>(((r[o] % 4) + 4) % 4);
+  ++s.quarterMoves;
+}
+
 // Opposite cones close together (q = +1 and -1 joined by a path of at most maxEdges interior
 // non-feature edges through vertices off the features and the boundary) cancel: one quarter
 // moves along the path (as in splitCones; the vertices in between get +1 and -1). Shorter
@@ -56,13 +70,7 @@ std::vector<Index> cancelDipoles(const Connectivity& conn, const FeatureGraph& f
   for (Index v = 0; v < nv; ++v) free[v] = !conn.isBoundaryVertex(v) && features.valence[v] == 0;
   std::vector<Index> changed;
   auto move = [&](Index g) {  // g: b -> v, one quarter from v to b
-    const Index o = conn.opposite(g);
-    r[g] -= 1, r[o] += 1;
-    delta[g] -= kHalfPi, delta[o] += kHalfPi;
-    q[conn.to(g)] -= 1, q[conn.from(g)] += 1;
-    s.matching[g] = static_cast<std::int8_t>(((r[g] % 4) + 4) % 4);
-    s.matching[o] = static_cast<std::int8_t>(((r[o] % 4) + 4) % 4);
-    ++s.quarterMoves;
+    moveQuarter(conn, g, r, delta, q, s);
     changed.push_back(g);
   };
   std::vector<Index> hs, ring, parent(nv, kInvalid), depth(nv, -1), visited;
@@ -126,13 +134,7 @@ std::vector<Index> splitCones(const Connectivity& conn, const FeatureGraph& feat
   std::vector<Index> changed;
   // g: halfedge b -> v; one quarter from v = to(g) to b = from(g).
   auto move = [&](Index g) {
-    const Index o = conn.opposite(g);
-    r[g] -= 1, r[o] += 1;
-    delta[g] -= kHalfPi, delta[o] += kHalfPi;
-    q[conn.to(g)] -= 1, q[conn.from(g)] += 1;
-    s.matching[g] = static_cast<std::int8_t>(((r[g] % 4) + 4) % 4);
-    s.matching[o] = static_cast<std::int8_t>(((r[o] % 4) + 4) % 4);
-    ++s.quarterMoves;
+    moveQuarter(conn, g, r, delta, q, s);
     if (!changedEdge[conn.edge(g)]) changedEdge[conn.edge(g)] = 1, changed.push_back(g);
   };
   std::vector<Index> hs, ring, parent(nv, kInvalid), queue;
