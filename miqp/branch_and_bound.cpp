@@ -124,12 +124,15 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       return order;
     };
     const std::vector<std::pair<double, Index>> order = orderAt(x);
+    auto restartClass = [&] {  // back to the fixes before this class
+      fixes = beforeClass;
+      for (const auto& [d, k] : order) isFixed[k] = 0;
+    };
     // fixes = beforeClass + the class rounded at xs. Chunks are fixed at once; a chunk that
     // implies a non-integer value is redone variable by variable (one elimination per trial).
     // False if some variable has no nearby value that implies only integers.
     auto roundClassAt = [&](const solver::Vector& xs) {
-      fixes = beforeClass;
-      for (const auto& [d, k] : order) isFixed[k] = 0;
+      restartClass();
       const std::vector<std::pair<double, Index>> ord = orderAt(xs);
       for (size_t begin = 0; begin < ord.size(); begin += 32) {
         const size_t end = std::min(ord.size(), begin + 32);
@@ -171,8 +174,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       // Rows the rounding determines completely and violates (a triangle of three rounded
       // singular vertices turned over, two of them on one grid point) make the relaxation
       // infeasible: no solve then (Input_wheel: hundreds of them, 10 s per solve).
-      const Index badOrientation = violatedDeterminedRows(red, fixes, red.orientationRows),
-                  badSeparators = violatedDeterminedRows(red, fixes, rows);
+      const std::vector<Index> bad =
+          violatedDeterminedRows(red, fixes, {&red.orientationRows, &rows});
+      const Index badOrientation = bad[0], badSeparators = bad[1];
       const bool determinedBad = badOrientation != 0 || badSeparators != 0;
       const solver::QpResult r =
           determinedBad ? solver::QpResult{} : solveRelaxation(red, rows, fixes, qp, active);
@@ -197,8 +201,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     std::optional<solver::Vector> xMargin;
     auto solveWithMargins = [&] {
       if (sep.empty()) return false;
-      fixes = beforeClass;
-      for (const auto& [d, k] : order) isFixed[k] = 0;
+      restartClass();
       const solver::QpResult rm = solveRelaxation(red, withMargin(), fixes, qp, active);
       if (log)
         log("round: class " + std::to_string(cls) + ": separators with rounding margin, " +
@@ -212,9 +215,8 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     // that cannot take its nearest value takes the other side, or the attempt fails. First
     // with the plain separators (every re-solve keeps them), then with rounding margins.
     auto progressive = [&](bool margins) {
-      fixes = beforeClass;
+      restartClass();
       x = margins ? *xMargin : xBeforeClass;
-      for (const auto& [d, k] : order) isFixed[k] = 0;
       std::vector<Index> open;
       for (const auto& [d, k] : order) open.push_back(k);
       double fraction = 0.25;
@@ -482,14 +484,14 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     f.area = parametricArea(f.problem.cornerUV(r.best.x));
     return f;
   };
+  auto overLimit = [&](int k) { return scaleOf(k) > opt.maxScale * (1 + 1e-9); };
   auto tooLarge = [&](int k) {
-    return area * scaleOf(k) * scaleOf(k) > opt.maxQuads || scaleOf(k) > opt.maxScale * (1 + 1e-9);
+    return area * scaleOf(k) * scaleOf(k) > opt.maxQuads || overLimit(k);
   };
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
     if (tooLarge(k)) {
-      const bool overLimit = scaleOf(k) > opt.maxScale * (1 + 1e-9);
       // The half step below may still be inside the limit (start 2.83, limit 4: k = 1).
       if (k - 1 > top && !tooLarge(k - 1)) {
         found = attempt(k - 1, false);
@@ -498,11 +500,11 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       }
       out.message +=
           (out.message.empty() ? "" : "; ") +
-          (overLimit ? "no valid map up to the scale limit " + std::to_string(opt.maxScale)
-                     : std::string("a valid map would need more than ") +
-                           std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
-                           std::to_string(scaleOf(k)) + ")");
-      out.stats.scaleLimitReached = overLimit;
+          (overLimit(k) ? "no valid map up to the scale limit " + std::to_string(opt.maxScale)
+                        : std::string("a valid map would need more than ") +
+                              std::to_string(static_cast<long>(opt.maxQuads)) + " quads (scale " +
+                              std::to_string(scaleOf(k)) + ")");
+      out.stats.scaleLimitReached = overLimit(k);
       break;
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);

@@ -205,17 +205,21 @@ bool integerConflict(const ReducedGrid& red, const Fixes& fixes) {
   return false;
 }
 
-Index violatedDeterminedRows(const ReducedGrid& red, const Fixes& fixes,
-                             const std::vector<solver::LinearRow>& rows) {
+std::vector<Index> violatedDeterminedRows(
+    const ReducedGrid& red, const Fixes& fixes,
+    const std::vector<const std::vector<solver::LinearRow>*>& rowSets) {
+  std::vector<Index> violated(rowSets.size(), -1);
   std::vector<solver::LinearRow> fixRows;
-  if (!reducedFixes(red, fixes, fixRows)) return -1;
+  if (!reducedFixes(red, fixes, fixRows)) return violated;
   const solver::AffineSubstitution sub = solver::eliminateEqualities(red.numReduced(), fixRows);
-  if (!sub.consistent) return -1;
+  if (!sub.consistent) return violated;
   const Eigen::SparseMatrix<double, Eigen::RowMajor> T2 = sub.T;
-  Index violated = 0;
-  for (const solver::LinearRow& row : rows) {
-    const std::optional<double> value = determinedValue(row.terms, 0.0, sub, T2);
-    violated += value && *value < row.rhs - 1e-9;
+  for (size_t i = 0; i < rowSets.size(); ++i) {
+    violated[i] = 0;
+    for (const solver::LinearRow& row : *rowSets[i]) {
+      const std::optional<double> value = determinedValue(row.terms, 0.0, sub, T2);
+      violated[i] += value && *value < row.rhs - 1e-9;
+    }
   }
   return violated;
 }

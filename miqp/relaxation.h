@@ -72,9 +72,10 @@ solver::QpResult solveRelaxation(const GridProblem& problem,
 bool integerConflict(const ReducedGrid& reduced, const Fixes& fixes);
 
 // Rows (in the reduced variables, >= form) that the equalities with `fixes` determine
-// completely and that fail (diagnostics: why a rounding is infeasible); -1 if the fixes
-// contradict the equalities.
-Index violatedDeterminedRows(const ReducedGrid& reduced, const Fixes& fixes,
-                             const std::vector<solver::LinearRow>& rows);
+// completely and that fail (a rounding with any is infeasible): one count per set of rows,
+// the fixes eliminated once for all of them; -1 if the fixes contradict the equalities.
+std::vector<Index> violatedDeterminedRows(
+    const ReducedGrid& reduced, const Fixes& fixes,
+    const std::vector<const std::vector<solver::LinearRow>*>& rowSets);
 
 }  // namespace rmiq::miqp

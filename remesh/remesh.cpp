@@ -87,6 +87,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
   const double maxScale =
       std::min(opt.miqp.maxScale,
                features.sharpEdges > 0 ? sharpScaleLimit : std::numeric_limits<double>::infinity());
+  auto aboveLimit = [&](double scale) { return scale > maxScale * (1 + 1e-9); };
   field::CrossField cross = timer.run("field", [&] {
     return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
                                  : field::crossFieldFromDirections(mesh, opt.userField);
@@ -193,14 +194,14 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
             miqp::computeSeparators(minus, miqp::buildGridProblem(minus, po), so, opt.miqp.qp);
         if (s.scale <= 1) return s;
         startScale *= s.scale;
-        if (startScale > maxScale * (1 + 1e-9)) return s;  // over the limit: stopped below
+        if (aboveLimit(startScale)) return s;  // over the limit: stopped below
       }
     });
   }
   st.separators = static_cast<Index>(sep.rows.size());
   st.separatorRounds = sep.rounds;
   st.separatorStartScale = startScale;
-  if (startScale > maxScale * (1 + 1e-9)) {
+  if (aboveLimit(startScale)) {
     st.scaleLimitReached = true;
     out.message = "the singular vertices need a grid " + std::to_string(startScale) +
                   "x finer than asked, above the limit " + std::to_string(maxScale);
@@ -313,7 +314,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
     if (static_cast<double>(out.quads.numFaces()) * 2 > opt.miqp.maxQuads)
       break;  // refining would exceed the quad budget
     mo.problem.scale = out.integer.problem.scale * std::sqrt(2.0);
-    if (mo.problem.scale > maxScale * (1 + 1e-9)) {
+    if (aboveLimit(mo.problem.scale)) {
       st.scaleLimitReached = true;
       break;
     }
@@ -377,6 +378,12 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     if (!noisy && !withFeatures.stats.scaleLimitReached) throw;
     without = e.what();
   }
+  // The result of a run with sharp edges after the run without them failed.
+  auto afterAll = [&](RemeshResult k) {
+    if (!k.valid && !k.message.empty())
+      k.message += " (also without sharp features: " + without + ")";
+    return k;
+  };
   if (!noisy && !r.valid && withFeatures.stats.scaleLimitReached) {
     // Without the sharp edges no valid map either: with them past the limit after all.
     RemeshResult k;
@@ -387,19 +394,14 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
       r.message += " (with sharp features: " + std::string(e.what()) + ")";
       return r;
     }
-    if (k.valid) return k;
-    if (!k.message.empty()) k.message += " (also without sharp features: " + without + ")";
-    return k;
+    return afterAll(std::move(k));
   }
   if (noisy && !r.valid) {
     // Without the noisy sharp edges no valid map was found: with them after all (plane_holes
     // edge-rel 0.05 is valid only so).
     RemeshOptions keep = opt;
     keep.skipNoisySharpEdges = false;
-    RemeshResult k = remeshOnce(mesh, keep);
-    if (k.valid) return k;
-    if (!k.message.empty()) k.message += " (also without sharp features: " + without + ")";
-    return k;
+    return afterAll(remeshOnce(mesh, keep));
   }
   if (withFeatures.valid && (!r.valid || r.quads.numFaces() >= withFeatures.quads.numFaces()))
     return withFeatures;
