@@ -281,6 +281,11 @@ RelaxedMap computeRelaxedMap(const TriMesh& mesh, const Connectivity& conn,
   r.problem = buildParamProblem(mesh, conn, features, field, sing, layout, options);
   ParamProblem& p = r.problem;
   if (p.sharpLinesReleased) r.featuresReleased = "sharp";
+  if (p.sharpLinesReleased && options.stopWhenSharpLinesReleased) {
+    r.solved = false;
+    r.message = "stopped: the sharp lines were released";
+    return r;
+  }
   r.map.mesh = mesh;
   const Index nf = mesh.numFaces();
   // A triangle whose own orientation constraints cannot hold with the feature lines (an acute

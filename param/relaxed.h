@@ -31,6 +31,9 @@ struct RelaxedOptions {
   // all released and they only guide the field (measured at edge-rel 0.025: fandisk 1%, deckel
   // 0%, Input_wheel 12% of all lines; scans and noisy models 27-50%). Boundaries stay.
   double maxSharpConflictFraction = 0.2;
+  // Return right after that release, without solving (RelaxedMap::solved false): a caller that then
+  // runs without sharp edges anyway skips a whole relaxed solve (botijo 0.05: 4.1 s).
+  bool stopWhenSharpLinesReleased = false;
   OrientationOptions orientation;
   solver::QpOptions qp;
 };
@@ -89,6 +92,7 @@ struct RelaxedMap {
       0;              // of the result: interior vertices whose angle sum is not the field's
   double energy = 0;  // E2 of the result
   solver::QpStatus status = solver::QpStatus::Optimal;
+  bool solved = true;  // false: stopped before solving (RelaxedOptions::stopWhenSharpLinesReleased)
   std::string message;
 };
 

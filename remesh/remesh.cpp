@@ -123,20 +123,22 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
     ro.sizing.edgeLength = std::sqrt(area / opt.targetQuads), ro.sizing.vertexSizing.clear();
   ro.energy.alpha = opt.alpha;
   ro.orientationConstraints = true;
+  // The sharp lines conflicted too often to be creases (scan noise): they would be released
+  // from the map, but their vertices would still be integer points of the search. The run
+  // without sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent
+  // 98 s in such a search, and 4.1 s in the relaxed solve that is now skipped.
+  const bool noiseStops =
+      opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure && opt.features.detectSharpEdges;
+  ro.stopWhenSharpLinesReleased = noiseStops;
   const param::RelaxedMap relaxed = timer.run("relaxed", [&] {
     return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro);
   });
+  if (relaxed.problem.sharpLinesReleased && noiseStops) throw NoisySharpEdges();
   if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
     throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") +
                                               solver::toString(relaxed.status) + ", " +
                                               std::to_string(relaxed.flips.faces.size()) +
                                               " flipped triangles: " + relaxed.message);
-  // The sharp lines conflicted too often to be creases (scan noise): they were released from
-  // the map, but their vertices would still be integer points of the search. The run without
-  // sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent 98 s here.
-  if (relaxed.problem.sharpLinesReleased && opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
-      opt.features.detectSharpEdges)
-    throw NoisySharpEdges();
   st.relaxedFlipsUnconstrained = relaxed.flippedUnconstrained;
   st.relaxedOrientationRows = static_cast<Index>(relaxed.orientationRows.size());
   if (!relaxed.problem.faceEdgeLength.empty()) {
