@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "solver/cholesky.h"
 
+#include <algorithm>
+
 #ifdef RMIQ_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
 #else
@@ -9,9 +11,54 @@
 
 namespace rmiq::solver {
 
+#ifdef RMIQ_HAVE_CHOLMOD
+namespace {
+
+// Eigen's wrapper keeps the CHOLMOD factor to itself; the sparse forward solve reads its
+// supernodes.
+struct SupernodalLlt : Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> {
+  const cholmod_factor* factor() const { return this->m_cholmodFactor; }
+};
+
+// The supernodal elimination tree of a factor, for the reach of a sparse right-hand side.
+struct SupernodeTree {
+  std::vector<int> superOf;   // factor column -> its supernode
+  std::vector<int> parent;    // supernode -> parent supernode, -1 at a root
+  std::vector<int> position;  // original row -> factor column (the inverse of Perm)
+};
+
+SupernodeTree supernodeTree(const cholmod_factor& L) {
+  SupernodeTree t;
+  const auto n = static_cast<size_t>(L.n);
+  const auto ns = static_cast<size_t>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* rows = static_cast<const int*>(L.s);
+  const int* perm = static_cast<const int*>(L.Perm);
+  t.superOf.resize(n);
+  t.parent.assign(ns, -1);
+  t.position.resize(n);
+  for (size_t s = 0; s < ns; ++s) {
+    for (int k = super[s]; k < super[s + 1]; ++k)
+      t.superOf[static_cast<size_t>(k)] = static_cast<int>(s);
+  }
+  for (size_t s = 0; s < ns; ++s) {
+    const int ncols = super[s + 1] - super[s];
+    // The first row below the diagonal block lies in the parent.
+    if (pi[s + 1] - pi[s] > ncols)
+      t.parent[s] = t.superOf[static_cast<size_t>(rows[pi[s] + ncols])];
+  }
+  for (size_t k = 0; k < n; ++k) t.position[static_cast<size_t>(perm[k])] = static_cast<int>(k);
+  return t;
+}
+
+}  // namespace
+#endif
+
 struct SparseCholesky::Impl {
 #ifdef RMIQ_HAVE_CHOLMOD
-  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt;
+  SupernodalLlt llt;
+  mutable SupernodeTree tree;  // built on the first sparse forward solve after an analysis
 #else
   Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower> llt;
 #endif
@@ -21,7 +68,8 @@ SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {
 #ifdef RMIQ_HAVE_CHOLMOD
   cholmod_common& c = impl_->llt.cholmod();
   c.print = 0;  // CHOLMOD prints warnings on stdout; failures are our status
-  // AMD alone: METIS (tried by default) costs more than it saves on these mesh-like patterns.
+  // AMD alone: METIS (tried by default) costs more than it saves on these mesh-like patterns
+  // (igea: AMD 1.7-2.4 s, METIS 3.3 s, NESDIS 3.5 s for the relaxed Hessian).
   c.nmethods = 1;
   c.method[0].ordering = CHOLMOD_AMD;
   c.postorder = 1;
@@ -29,15 +77,108 @@ SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {
 }
 SparseCholesky::~SparseCholesky() = default;
 
-void SparseCholesky::analyzePattern(const SparseMatrix& A) { impl_->llt.analyzePattern(A); }
+void SparseCholesky::analyzePattern(const SparseMatrix& A) {
+  impl_->llt.analyzePattern(A);
+#ifdef RMIQ_HAVE_CHOLMOD
+  impl_->tree = {};
+#endif
+}
 
 bool SparseCholesky::factorize(const SparseMatrix& A) {
   impl_->llt.factorize(A);
   return impl_->llt.info() == Eigen::Success;
 }
 
-Vector SparseCholesky::solve(const Vector& b) const { return impl_->llt.solve(b); }
-Eigen::MatrixXd SparseCholesky::solveMany(const Eigen::MatrixXd& B) const { return impl_->llt.solve(B); }
+Vector SparseCholesky::solve(const Vector& b) const {
+  return impl_->llt.solve(b);
+}
+
+#ifdef RMIQ_HAVE_CHOLMOD
+// Column by column: only the supernodes on the paths from the column's entries to the roots
+// are touched (in increasing order, which is bottom-up), each with a dense triangular solve of
+// its diagonal block and a product with the block below it. For the local rows of the relaxed
+// stage this is a small part of the factor; a dense solve would read all of it twice.
+SparseMatrix SparseCholesky::forwardSolve(const SparseMatrix& B) const {
+  const cholmod_factor* L = impl_->llt.factor();
+  if (L == nullptr || !L->is_super || !L->is_ll || L->itype != CHOLMOD_INT ||
+      L->xtype != CHOLMOD_REAL)
+    return forwardSolveDense(B);
+  SupernodeTree& tree = impl_->tree;
+  if (tree.parent.size() != L->nsuper) tree = supernodeTree(*L);
+  const int* super = static_cast<const int*>(L->super);
+  const int* pi = static_cast<const int*>(L->pi);
+  const int* px = static_cast<const int*>(L->px);
+  const int* rows = static_cast<const int*>(L->s);
+  const double* Lx = static_cast<const double*>(L->x);
+  const Index n = static_cast<Index>(L->n);
+  Vector x = Vector::Zero(n);
+  std::vector<char> reached(L->nsuper, 0);
+  std::vector<int> reach;
+  std::vector<Eigen::Triplet<double>> out;
+  Vector local, update;
+  for (Index j = 0; j < B.outerSize(); ++j) {
+    reach.clear();
+    for (SparseMatrix::InnerIterator it(B, j); it; ++it) {
+      const int k = tree.position[static_cast<size_t>(it.row())];
+      x[k] += it.value();
+      for (int s = tree.superOf[static_cast<size_t>(k)]; s >= 0 && !reached[static_cast<size_t>(s)];
+           s = tree.parent[static_cast<size_t>(s)]) {
+        reached[static_cast<size_t>(s)] = 1;
+        reach.push_back(s);
+      }
+    }
+    std::sort(reach.begin(), reach.end());  // a parent has a larger index than its children
+    for (int s : reach) {
+      const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
+      const Eigen::Map<const Eigen::MatrixXd> block(Lx + px[s], nrows, ncols);
+      local = x.segment(k1, ncols);
+      block.topRows(ncols).triangularView<Eigen::Lower>().solveInPlace(local);
+      x.segment(k1, ncols) = local;
+      if (nrows > ncols) {
+        update.noalias() = block.bottomRows(nrows - ncols) * local;
+        const int* below = rows + pi[s] + ncols;
+        for (int r = 0; r < nrows - ncols; ++r) x[below[r]] -= update[r];
+      }
+    }
+    for (int s : reach) {
+      reached[static_cast<size_t>(s)] = 0;
+      for (int k = super[s]; k < super[s + 1]; ++k) {
+        if (x[k] != 0) out.emplace_back(k, j, x[k]);
+        x[k] = 0;
+      }
+    }
+  }
+  SparseMatrix W(n, B.cols());
+  W.setFromTriplets(out.begin(), out.end());
+  return W;
+}
+
+SparseMatrix SparseCholesky::forwardSolveDense(const SparseMatrix& B) const {
+  // Without the supernodes: W = L^-1 P B through CHOLMOD's own permutation and L solves.
+  cholmod_common& c = const_cast<SupernodalLlt&>(impl_->llt).cholmod();
+  cholmod_factor* L = const_cast<cholmod_factor*>(impl_->llt.factor());
+  Eigen::MatrixXd dense(B);
+  cholmod_dense b = Eigen::viewAsCholmod(dense);
+  cholmod_dense* pb = cholmod_solve(CHOLMOD_P, L, &b, &c);
+  cholmod_dense* w = cholmod_solve(CHOLMOD_L, L, pb, &c);
+  const Eigen::Map<const Eigen::MatrixXd> wm(static_cast<const double*>(w->x), B.rows(), B.cols());
+  SparseMatrix W = wm.sparseView();
+  cholmod_free_dense(&pb, &c);
+  cholmod_free_dense(&w, &c);
+  return W;
+}
+#else
+SparseMatrix SparseCholesky::forwardSolve(const SparseMatrix& B) const {
+  return forwardSolveDense(B);
+}
+
+SparseMatrix SparseCholesky::forwardSolveDense(const SparseMatrix& B) const {
+  // Eigen's factor is P A P' = L L'.
+  Eigen::MatrixXd pb = impl_->llt.permutationP() * Eigen::MatrixXd(B);
+  impl_->llt.matrixL().solveInPlace(pb);
+  return pb.sparseView();
+}
+#endif
 
 const char* SparseCholesky::backend() {
 #ifdef RMIQ_HAVE_CHOLMOD

@@ -20,7 +20,10 @@ class SparseCholesky {
   void analyzePattern(const SparseMatrix& A);  // lower triangle is read
   bool factorize(const SparseMatrix& A);       // false if A is not positive definite
   Vector solve(const Vector& b) const;
-  Eigen::MatrixXd solveMany(const Eigen::MatrixXd& B) const;  // several right-hand sides
+  // W = L^-1 P B, the forward half of a solve, for sparse right-hand sides (A = P' L L' P), so
+  // that B' A^-1 B = W' W. The rows of W are in the factor's order.
+  SparseMatrix forwardSolve(const SparseMatrix& B) const;
+  SparseMatrix forwardSolveDense(const SparseMatrix& B) const;  // the same, by dense solves
   static const char* backend();
 
  private:

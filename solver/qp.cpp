@@ -84,9 +84,9 @@ struct QpSession::Impl {
   Eigen::MatrixXd denseJ;
   // Whether the inequality solves use the dense active set (a small session whose H factored).
   bool activeSet() const { return denseJ.rows() > 0 && denseJ.rows() == sub.T.cols(); }
-  // Lazy loops append inequalities: H^-1 C^T of the rows seen so far is kept and extended.
+  // Lazy loops append inequalities: L^-1 P C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
-  mutable Eigen::MatrixXd cachedZ;
+  mutable SparseMatrix cachedW;
   mutable Eigen::SparseMatrix<double, Eigen::RowMajor> Trows;  // T by rows, built on first use
 };
 
@@ -94,6 +94,23 @@ namespace {
 
 bool sameRow(const LinearRow& a, const LinearRow& b) {
   return a.rhs == b.rhs && a.terms == b.terms;
+}
+
+// [A B] for column-major sparse matrices of equal height.
+SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
+  SparseMatrix M(A.rows(), A.cols() + B.cols());
+  M.reserve(A.nonZeros() + B.nonZeros());
+  for (Index j = 0; j < A.cols(); ++j) {
+    M.startVec(j);
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) M.insertBack(it.row(), j) = it.value();
+  }
+  for (Index j = 0; j < B.cols(); ++j) {
+    M.startVec(A.cols() + j);
+    for (SparseMatrix::InnerIterator it(B, j); it; ++it)
+      M.insertBack(it.row(), A.cols() + j) = it.value();
+  }
+  M.finalize();
+  return M;
 }
 
 }  // namespace
@@ -446,7 +463,8 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     st.iterations = as.iterations;
     st.z = as.duals;
   } else if (lowRank) {
-    // Z = H^-1 C^T; the columns of rows seen in an earlier solve of this session are reused.
+    // K = C H^-1 C^T = W^T W with W = L^-1 P C^T (sparse forward solves); the columns of rows
+    // seen in an earlier solve of this session are reused.
     size_t reuse = std::min(session.cachedRows.size(), rows.size());
     for (size_t i = 0; i < reuse; ++i)
       if (!sameRow(session.cachedRows[i], rows[i])) {
@@ -454,19 +472,22 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
         break;
       }
     const Index k = C.rows(), old = static_cast<Index>(reuse);
-    Eigen::MatrixXd Z(T.cols(), k);
-    if (old) Z.leftCols(old) = session.cachedZ.leftCols(old);
+    SparseMatrix W(T.cols(), k);
     if (k > old) {
-      const SparseMatrix newRows = C.bottomRows(k - old);
-      Z.rightCols(k - old) = session.chol.solveMany(Eigen::MatrixXd(newRows.transpose()));
+      const SparseMatrix fresh =
+          session.chol.forwardSolve(SparseMatrix(C.bottomRows(k - old).transpose()));
+      W = old ? hcat(session.cachedW.leftCols(old), fresh) : fresh;
+    } else {
+      W = session.cachedW.leftCols(k);
     }
-    const Eigen::MatrixXd K = C * Z;
+    const Eigen::MatrixXd K = Eigen::MatrixXd(SparseMatrix(W.transpose()) * W);
+    const SparseMatrix Ct = C.transpose();
     Vector a;
-    interiorPointInSpan(K, d - C * y, SparseMatrix(C.transpose()), opt, scaleD, scaleP, a, st);
+    interiorPointInSpan(K, d - C * y, Ct, opt, scaleD, scaleP, a, st);
     restoreBest(st, a, opt);
-    y += Z * a;
+    y += session.chol.solve(Vector(Ct * a));  // H^-1 C^T a
     session.cachedRows = rows;
-    session.cachedZ = std::move(Z);
+    session.cachedW = std::move(W);
   } else {
     interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
     restoreBest(st, y, opt);

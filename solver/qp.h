@@ -41,9 +41,9 @@ struct QpOptions {
   int maxIterations = 200;        // interior-point iterations
   double pivotTolerance = 1e-12;  // elimination: coefficients below this times the row max are zero
   // Interior point with few inequalities: M = H + C^T W C is inverted by the Woodbury identity
-  // on the one factorization of H (dense H^-1 C^T, variables x rows); above this size the
-  // sparse M is factorized at every iteration instead.
-  double maxDenseLowRank = 1e8;  // 800 MB of H^-1 C^T at most
+  // on the one factorization of H (sparse L^-1 P C^T, at worst variables x rows); above this size
+  // the sparse M is factorized at every iteration instead.
+  double maxDenseLowRank = 1e8;  // 1.2 GB of L^-1 P C^T at most (if it filled in)
   // At most this many unknowns (after eliminating the equalities): the dense dual active-set
   // method instead of the interior point (exact infeasibility, no trouble with feasible sets
   // without interior; the branch-and-bound nodes and small meshes).
