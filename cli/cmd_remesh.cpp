@@ -129,8 +129,9 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_flag("--no-features", args->noFeatures,
                 "No sharp-edge detection (boundaries stay aligned)");
   sub->add_flag("--keep-noisy-features", args->keepNoisy,
-                "Search with the sharp edges first even when they conflict with the map too "
-                "often to be creases (by default such edges only guide the field)");
+                "Run with the sharp edges first even when they look like scan noise (broken "
+                "into short pieces, or conflicting with the map too often to be creases); by "
+                "default the run without them goes first");
   sub->add_option("--feature-angle", args->options.features.featureAngleDeg,
                   "Dihedral angle (degrees) of sharp edges")
       ->capture_default_str();

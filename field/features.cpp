@@ -25,8 +25,8 @@ Index findEdge(const Connectivity& conn, Index a, Index b) {
   return found;
 }
 
-FeatureVertexKind classify(const Connectivity& conn, const FieldGeometry& geo, const FeatureGraph& g, Index v,
-                           double cornerTol) {
+FeatureVertexKind classify(const Connectivity& conn, const FieldGeometry& geo,
+                           const FeatureGraph& g, Index v, double cornerTol) {
   const Index val = g.valence[v];
   if (val == 0) return FeatureVertexKind::None;
   if (val == 1) return FeatureVertexKind::ChainEnd;
@@ -56,7 +56,8 @@ FeatureVertexKind classify(const Connectivity& conn, const FieldGeometry& geo, c
 
 }  // namespace
 
-FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const FeatureOptions& options,
+FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn,
+                            const FeatureOptions& options,
                             const std::vector<std::array<Index, 2>>& userEdges) {
   const Index ne = conn.numEdges(), nv = mesh.numVertices();
   const FieldGeometry geo = computeFieldGeometry(mesh, conn);
@@ -97,7 +98,9 @@ FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const
     for (Index e = 0; e < ne; ++e)
       if (sharpEdge(e)) ++count[find(conn.from(conn.edgeHalfedge(e)))];
     for (Index e = 0; e < ne; ++e) {
-      if (!sharpEdge(e) || count[find(conn.from(conn.edgeHalfedge(e)))] >= options.minSharpComponentEdges) continue;
+      if (!sharpEdge(e) ||
+          count[find(conn.from(conn.edgeHalfedge(e)))] >= options.minSharpComponentEdges)
+        continue;
       g.isFeatureEdge[e] = 0;
       --g.sharpEdges;
       ++g.droppedSharpEdges;
@@ -105,13 +108,14 @@ FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const
   }
   for (const auto& p : userEdges) {
     if (p[0] < 0 || p[1] < 0 || p[0] >= nv || p[1] >= nv)
-      throw Error(ErrorCode::Mismatch, "feature edge " + std::to_string(p[0]) + " " + std::to_string(p[1]) +
-                                          ": vertex index out of range (mesh has " + std::to_string(nv) +
-                                          " vertices)");
+      throw Error(ErrorCode::Mismatch,
+                  "feature edge " + std::to_string(p[0]) + " " + std::to_string(p[1]) +
+                      ": vertex index out of range (mesh has " + std::to_string(nv) + " vertices)");
     const Index e = findEdge(conn, p[0], p[1]);
     if (e == kInvalid)
-      throw Error(ErrorCode::Mismatch, "feature edge " + std::to_string(p[0]) + " " + std::to_string(p[1]) +
-                                          ": the two vertices are not joined by a mesh edge");
+      throw Error(ErrorCode::Mismatch, "feature edge " + std::to_string(p[0]) + " " +
+                                           std::to_string(p[1]) +
+                                           ": the two vertices are not joined by a mesh edge");
     if (!g.isFeatureEdge[e]) {
       g.isFeatureEdge[e] = 1;
       ++g.userEdges;
@@ -136,7 +140,8 @@ FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const
 
 std::vector<std::array<Index, 2>> readFeatureEdgeFile(const std::string& path) {
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".obj") return readMeshFile(path).lines;
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::Unreadable, path + ": cannot open feature edge file");
@@ -157,6 +162,12 @@ std::vector<std::array<Index, 2>> readFeatureEdgeFile(const std::string& path) {
   return edges;
 }
 
+double sharpFragmentation(const FeatureGraph& graph) {
+  if (graph.sharpEdges == 0) return 0;
+  const auto ends = std::count(graph.kind.begin(), graph.kind.end(), FeatureVertexKind::ChainEnd);
+  return static_cast<double>(ends) / static_cast<double>(graph.sharpEdges);
+}
+
 std::vector<std::array<Index, 2>> mapFileVertexPairs(const std::vector<std::array<Index, 2>>& pairs,
                                                      const std::vector<Index>& fileVertex) {
   Index maxFile = -1;
@@ -170,8 +181,9 @@ std::vector<std::array<Index, 2>> mapFileVertexPairs(const std::vector<std::arra
     std::array<Index, 2> q{};
     for (int k = 0; k < 2; ++k) {
       if (p[k] < 0 || p[k] > maxFile || toMesh[p[k]] == kInvalid)
-        throw Error(ErrorCode::Mismatch, "feature edge " + std::to_string(p[0]) + " " + std::to_string(p[1]) +
-                                            ": file vertex " + std::to_string(p[k]) + " is not in the mesh");
+        throw Error(ErrorCode::Mismatch, "feature edge " + std::to_string(p[0]) + " " +
+                                             std::to_string(p[1]) + ": file vertex " +
+                                             std::to_string(p[k]) + " is not in the mesh");
       q[k] = toMesh[p[k]];
     }
     out.push_back(q);

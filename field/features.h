@@ -16,8 +16,8 @@
 namespace rmiq::field {
 
 struct FeatureOptions {
-  bool detectSharpEdges = true;  // false = only boundary edges (and user edges) are features
-  double featureAngleDeg = 35.0; // an interior edge is sharp if its face normals differ by more
+  bool detectSharpEdges = true;   // false = only boundary edges (and user edges) are features
+  double featureAngleDeg = 35.0;  // an interior edge is sharp if its face normals differ by more
   // Sharp edges whose connected component (of sharp edges only) has fewer edges than this are
   // dropped as noise (scans have isolated creased edges). 1 keeps every sharp edge.
   Index minSharpComponentEdges = 1;
@@ -35,12 +35,13 @@ enum class FeatureVertexKind : std::uint8_t {
 };
 
 struct FeatureGraph {
-  std::vector<char> isFeatureEdge;          // per edge of the Connectivity
-  std::vector<Index> edges;                 // feature edges, ascending
-  std::vector<Index> valence;               // per vertex: number of incident feature edges
-  std::vector<FeatureVertexKind> kind;      // per vertex
-  std::vector<Index> featureVertices;       // ascending: ChainEnd, Corner and Junction vertices
-  Index boundaryEdges = 0, sharpEdges = 0, userEdges = 0;  // how the edges were found (overlaps counted once, in this order)
+  std::vector<char> isFeatureEdge;      // per edge of the Connectivity
+  std::vector<Index> edges;             // feature edges, ascending
+  std::vector<Index> valence;           // per vertex: number of incident feature edges
+  std::vector<FeatureVertexKind> kind;  // per vertex
+  std::vector<Index> featureVertices;   // ascending: ChainEnd, Corner and Junction vertices
+  Index boundaryEdges = 0, sharpEdges = 0,
+        userEdges = 0;          // how the edges were found (overlaps counted once, in this order)
   Index droppedSharpEdges = 0;  // sharp edges in components below options.minSharpComponentEdges
 
   bool isFeatureVertex(Index v) const {
@@ -52,8 +53,16 @@ struct FeatureGraph {
 // Boundary edges plus (if options.detectSharpEdges) edges whose dihedral angle exceeds
 // options.featureAngleDeg, plus `userEdges` given as vertex pairs of `mesh` (an unknown pair
 // throws Error(Mismatch) naming it).
-FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const FeatureOptions& options = {},
+FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn,
+                            const FeatureOptions& options = {},
                             const std::vector<std::array<Index, 2>>& userEdges = {});
+
+// How broken the detected sharp edges are: chain ends (vertices with one feature edge) per sharp
+// edge; 0 without sharp edges. Creases of a CAD model run from corner to corner; on scans the
+// "sharp" edges are noise in short broken pieces. With every sharp edge kept
+// (minSharpComponentEdges 1, default angle): the CAD meshes of ../shared/meshes 0 to 0.004 and
+// plane_holes 0.13; the scans 0.45 to 1.3 (botijo, bunny, igea, rocker-arm, ...).
+double sharpFragmentation(const FeatureGraph& graph);
 
 // Feature edge file: one edge per line as two vertex indices (0-based), `#` starts a comment;
 // an OBJ file instead contributes its `l` elements (1-based in the file, returned 0-based).

@@ -148,6 +148,13 @@ TriMesh sphere(int subdivisions) {
   return m;
 }
 
+TriMesh noisySphere(int subdivisions, double amplitude, std::uint64_t seed) {
+  TriMesh m = sphere(subdivisions);
+  SplitMix64 rng{seed};
+  for (Vec3& p : m.positions) p *= 1.0 + amplitude * (2.0 * rng.uniform() - 1.0);
+  return m;
+}
+
 TriMesh torus(int nu, int nv, double R, double r) {
   return gridSurface(nu, nv, true, true, [&](double u, double v) {
     const double a = 2 * kPi * u, b = 2 * kPi * v;

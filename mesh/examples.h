@@ -26,6 +26,11 @@ TriMesh randomSphere(std::uint64_t seed = 1);
 // (RemeshOptions::inspectionSurface).
 TriMesh randomSphereBase();
 
+// A scan-like sphere: the icosphere with every vertex moved radially by a random fraction in
+// [-amplitude, amplitude] of the radius. Its "sharp" edges are noise in short broken pieces,
+// like those of a scanned surface. Deterministic for a seed on every platform.
+TriMesh noisySphere(int subdivisions = 4, double amplitude = 0.02, std::uint64_t seed = 1);
+
 std::vector<std::string> names();  // "sphere", "torus", ...
 // By name with default parameters; throws Error(Usage) for an unknown name.
 TriMesh byName(const std::string& name, std::uint64_t seed = 1);

@@ -327,6 +327,36 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
 
 }  // namespace
 
+namespace {
+
+// Whether the detected sharp edges are in pieces too short to be creases
+// (RemeshOptions::noisySharpFragmentation); `why` says so.
+bool brokenSharpEdges(const TriMesh& mesh, const RemeshOptions& opt, std::string& why) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Connectivity conn(mesh);
+  const field::FeatureGraph kept =
+      field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
+  if (kept.sharpEdges == 0) return false;  // the runs with and without them are the same
+  // Measured on all of them: the short pieces the detection drops are the noise's signature.
+  field::FeatureOptions every = opt.features;
+  every.minSharpComponentEdges = 1;
+  const field::FeatureGraph g = field::detectFeatures(mesh, conn, every, opt.userFeatureEdges);
+  const double pieces = field::sharpFragmentation(g);
+  if (opt.onStage)
+    opt.onStage("sharp-noise",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const bool noise = pieces > opt.noisySharpFragmentation;
+  char text[200];
+  std::snprintf(text, sizeof text, "%lld sharp edges, %.3f chain ends per sharp edge%s",
+                static_cast<long long>(g.sharpEdges), pieces,
+                noise ? ": scan noise, the run without them goes first" : "");
+  if (opt.miqp.log) opt.miqp.log(text);
+  if (noise) why = text;
+  return noise;
+}
+
+}  // namespace
+
 RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   if (const TriMesh* s = opt.inspectionSurface;
       s && (s->positions.size() != mesh.positions.size() || s->faces != mesh.faces))
@@ -337,33 +367,39 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
   std::string first;
   RemeshResult withFeatures;
-  bool noisy = false;  // the first run stopped at the noise test (skipNoisySharpEdges)
+  // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
+  // the relaxed stage's test (skipNoisySharpEdges).
+  bool noisy = opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
+               opt.features.detectSharpEdges && brokenSharpEdges(mesh, opt, first);
   const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
-  try {
-    withFeatures = remeshOnce(mesh, opt, sharpLimit);
-    RemeshResult& r = withFeatures;
-    // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
-    // feature corners left no rounding at the requested size, or only a stretched one): the
-    // run without sharp edges is tried too, and the coarser of the two valid results is
-    // returned (fandisk edge-rel 0.1: 2012 quads with them at scale 4, 112 without).
-    const double s = opt.maxScaleWithFeatures;
-    const bool farTooFine =
-        r.valid && (r.stats.scale > s || (r.stats.requestedQuads > 0 &&
-                                          r.quads.numFaces() > s * s * r.stats.requestedQuads));
-    if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
-        r.stats.sharpEdges == 0)  // without detection the run would be the same
-      return r;
-    first =
-        r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
-  } catch (const Error& e) {
-    // Unsupported: a cone of valence <= 0 enclosed by sharp edges (field/singularities.h).
-    if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
-        (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
-      throw;
-    first = e.what();
-    noisy = dynamic_cast<const NoisySharpEdges*>(&e) != nullptr;
+  if (!noisy) {
+    try {
+      withFeatures = remeshOnce(mesh, opt, sharpLimit);
+      RemeshResult& r = withFeatures;
+      // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
+      // feature corners left no rounding at the requested size, or only a stretched one): the
+      // run without sharp edges is tried too, and the coarser of the two valid results is
+      // returned (fandisk edge-rel 0.1: 2012 quads with them at scale 4, 112 without).
+      const double s = opt.maxScaleWithFeatures;
+      const bool farTooFine =
+          r.valid && (r.stats.scale > s || (r.stats.requestedQuads > 0 &&
+                                            r.quads.numFaces() > s * s * r.stats.requestedQuads));
+      if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure ||
+          !opt.features.detectSharpEdges ||
+          r.stats.sharpEdges == 0)  // without detection the run would be the same
+        return r;
+      first =
+          r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
+    } catch (const Error& e) {
+      // Unsupported: a cone of valence <= 0 enclosed by sharp edges (field/singularities.h).
+      if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
+          (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
+        throw;
+      first = e.what();
+      noisy = dynamic_cast<const NoisySharpEdges*>(&e) != nullptr;
+    }
   }
   // Sharp edges the map could not keep on iso-lines leave quads folded across the crease, and
   // feature corners closer than a grid unit leave no valid rounding: without the detected

@@ -97,6 +97,11 @@ struct RemeshOptions {
   // sharp edges (their vertices would only be extra integer points); if that run fails, the
   // run with them follows after all.
   bool skipNoisySharpEdges = true;
+  // ... and before any field, when the detected sharp edges are this broken
+  // (field::sharpFragmentation: chain ends per sharp edge; CAD meshes 0-0.13, scans 0.45-1.3):
+  // then the run with them is not started at all (igea edge-rel 0.05: its field and relaxed
+  // stage, 3.1 of 12.3 s). Infinity: only the relaxed stage's test.
+  double noisySharpFragmentation = 0.3;
   // Inspection surface (paper Fig. 7: "the quad mesh is mapped back onto the sphere to better
   // inspect the result"): a mesh with the SAME faces (vertex indices) as the input but other
   // vertex positions. When given, stages 1-7 still run on the input, and stages 8-9 use it:

@@ -116,6 +116,22 @@ TEST(Features, MalformedFileIsReportedWithLine) {
   std::remove(path.c_str());
 }
 
+TEST(Features, ScanNoiseIsInBrokenPiecesAndCreasesAreNot) {
+  // remesh::RemeshOptions::noisySharpFragmentation (0.3) tells the two apart.
+  const TriMesh cube = examples::cube(8);
+  const FeatureGraph creases = detectFeatures(cube, Connectivity(cube));
+  EXPECT_EQ(creases.sharpEdges, 96);
+  EXPECT_EQ(sharpFragmentation(creases), 0.0);  // every crease ends at a corner
+  const TriMesh smooth = examples::sphere(4);
+  EXPECT_EQ(sharpFragmentation(detectFeatures(smooth, Connectivity(smooth))), 0.0);
+  const TriMesh scan = examples::noisySphere();
+  const FeatureGraph noise = detectFeatures(scan, Connectivity(scan));
+  std::printf("[features] noisy sphere: %d sharp edges, %.3f chain ends per sharp edge\n",
+              static_cast<int>(noise.sharpEdges), sharpFragmentation(noise));
+  EXPECT_GT(noise.sharpEdges, 20);
+  EXPECT_GT(sharpFragmentation(noise), 0.3);
+}
+
 }  // namespace
 }  // namespace rmiq::field
 

@@ -7,10 +7,12 @@
 // random spheres (Fig. 7) give valid maps whose quads are valid on the sphere.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "mesh/error.h"
@@ -272,4 +274,30 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
                                   << " on the coarse";
   std::printf("[remesh] sphere, sizing 0.04 / 0.12: %d quads above, %d below (E3); %.2f s\n",
               static_cast<int>(upper), static_cast<int>(lower), x.seconds);
+}
+
+// Scan noise (examples::noisySphere: 544 "sharp" edges in pieces, 1.08 chain ends per sharp
+// edge) is recognised before any field: the run with the sharp edges is not started, the one
+// without them is the result (one relaxed stage, not two), valid and marked as without sharp
+// features. With the prediction off, the relaxed stage's conflict test finds the same later.
+TEST(Remesh, ScanNoiseSharpEdgesAreDroppedBeforeTheFirstField) {
+  const TriMesh mesh = examples::noisySphere();
+  auto relaxedStages = [](const remesh::RemeshResult& r) {
+    return std::count_if(r.stats.stageSeconds.begin(), r.stats.stageSeconds.end(),
+                         [](const auto& s) { return s.first == "relaxed"; });
+  };
+  const Timed predicted = run(mesh, fastOptions(0.2));
+  expectValidRemesh(mesh, predicted.r, "noisy sphere edge-rel 0.2");
+  EXPECT_TRUE(predicted.r.stats.sharpFeaturesDropped);
+  EXPECT_EQ(predicted.r.stats.sharpEdges, 0);
+  EXPECT_EQ(relaxedStages(predicted.r), 1);
+  remesh::RemeshOptions o = fastOptions(0.2);
+  o.noisySharpFragmentation = std::numeric_limits<double>::infinity();
+  const Timed tested = run(mesh, o);
+  expectValidRemesh(mesh, tested.r, "noisy sphere edge-rel 0.2, no prediction");
+  EXPECT_TRUE(tested.r.stats.sharpFeaturesDropped);
+  std::printf("[remesh] noisy sphere edge-rel 0.2: %d quads, %.2f s predicted; %d quads, %.2f s "
+              "by the relaxed stage's test\n",
+              static_cast<int>(predicted.r.quads.numFaces()), predicted.seconds,
+              static_cast<int>(tested.r.quads.numFaces()), tested.seconds);
 }
