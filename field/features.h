@@ -58,7 +58,8 @@ FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn,
                             const std::vector<std::array<Index, 2>>& userEdges = {});
 
 // How broken the detected sharp edges are: chain ends (vertices with one feature edge) per sharp
-// edge; 0 without sharp edges. Creases of a CAD model run from corner to corner; on scans the
+// edge (of a graph detected without user edges, whose open polylines would count); 0 without
+// sharp edges. Creases of a CAD model run from corner to corner; on scans the
 // "sharp" edges are noise in short broken pieces. With every sharp edge kept
 // (minSharpComponentEdges 1, default angle): the CAD meshes of ../shared/meshes 0 to 0.004 and
 // plane_holes 0.13; the scans 0.45 to 1.3 (botijo, bunny, igea, rocker-arm, ...).

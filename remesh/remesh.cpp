@@ -330,28 +330,31 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
 namespace {
 
 // Whether the detected sharp edges are in pieces too short to be creases
-// (RemeshOptions::noisySharpFragmentation); `why` says so.
-bool brokenSharpEdges(const TriMesh& mesh, const RemeshOptions& opt, std::string& why) {
+// (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
+// polylines are meant, not noise.
+bool brokenSharpEdges(const TriMesh& mesh, const RemeshOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const Connectivity conn(mesh);
-  const field::FeatureGraph kept =
-      field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
-  if (kept.sharpEdges == 0) return false;  // the runs with and without them are the same
-  // Measured on all of them: the short pieces the detection drops are the noise's signature.
-  field::FeatureOptions every = opt.features;
-  every.minSharpComponentEdges = 1;
-  const field::FeatureGraph g = field::detectFeatures(mesh, conn, every, opt.userFeatureEdges);
-  const double pieces = field::sharpFragmentation(g);
+  const field::FeatureGraph kept = field::detectFeatures(mesh, conn, opt.features);
+  bool noise = false;
+  if (kept.sharpEdges > 0) {  // (otherwise the runs with and without them are the same)
+    // Measured on all of them: the short pieces the detection drops are the noise's signature.
+    field::FeatureOptions every = opt.features;
+    every.minSharpComponentEdges = 1;
+    const field::FeatureGraph g =
+        opt.features.minSharpComponentEdges <= 1 ? kept : field::detectFeatures(mesh, conn, every);
+    const double pieces = field::sharpFragmentation(g);
+    noise = pieces > opt.noisySharpFragmentation;
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "%lld sharp edges detected (%lld kept), %.3f chain ends per sharp edge%s",
+                  static_cast<long long>(g.sharpEdges), static_cast<long long>(kept.sharpEdges),
+                  pieces, noise ? ": scan noise, the run without them goes first" : "");
+    if (opt.miqp.log) opt.miqp.log(text);
+  }
   if (opt.onStage)
     opt.onStage("sharp-noise",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  const bool noise = pieces > opt.noisySharpFragmentation;
-  char text[200];
-  std::snprintf(text, sizeof text, "%lld sharp edges, %.3f chain ends per sharp edge%s",
-                static_cast<long long>(g.sharpEdges), pieces,
-                noise ? ": scan noise, the run without them goes first" : "");
-  if (opt.miqp.log) opt.miqp.log(text);
-  if (noise) why = text;
   return noise;
 }
 
@@ -370,7 +373,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
   bool noisy = opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
-               opt.features.detectSharpEdges && brokenSharpEdges(mesh, opt, first);
+               opt.features.detectSharpEdges && brokenSharpEdges(mesh, opt);
   const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
@@ -422,24 +425,31 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
       k.message += " (also without sharp features: " + without + ")";
     return k;
   };
-  if (!noisy && !r.valid && withFeatures.stats.scaleLimitReached) {
-    // Without the sharp edges no valid map either: with them past the limit after all.
+  // The run with sharp edges after all; if it throws, the failed run without them is the
+  // result (or, if that one threw too, the error names both).
+  auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, opt);
+      k = remeshOnce(mesh, with);
     } catch (const Error& e) {
-      if (r.message.empty()) throw;  // the run without them threw too
+      if (r.message.empty())  // the run without them threw too
+        throw Error(e.code(),
+                    std::string(e.what()) + " (also without sharp features: " + without + ")");
       r.message += " (with sharp features: " + std::string(e.what()) + ")";
+      r.stats.sharpFeaturesDropped = true;
       return r;
     }
     return afterAll(std::move(k));
-  }
+  };
+  // Without the sharp edges no valid map either: with them past the limit after all.
+  if (!noisy && !r.valid && withFeatures.stats.scaleLimitReached) return withSharpAfterAll(opt);
   if (noisy && !r.valid) {
     // Without the noisy sharp edges no valid map was found: with them after all (plane_holes
-    // edge-rel 0.05 is valid only so).
+    // edge-rel 0.05 was valid only so in session 7). Predicted noise has not even tried their
+    // field: a cone enclosed by sharp edges (Unsupported) is caught like any failure.
     RemeshOptions keep = opt;
     keep.skipNoisySharpEdges = false;
-    return afterAll(remeshOnce(mesh, keep));
+    return withSharpAfterAll(keep);
   }
   if (withFeatures.valid && (!r.valid || r.quads.numFaces() >= withFeatures.quads.numFaces()))
     return withFeatures;

@@ -2,6 +2,8 @@
 #include "solver/cholesky.h"
 
 #include <algorithm>
+#include <new>
+#include <stdexcept>
 
 #ifdef RMIQ_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -157,10 +159,15 @@ SparseMatrix SparseCholesky::forwardSolveDense(const SparseMatrix& B) const {
   // Without the supernodes: W = L^-1 P B through CHOLMOD's own permutation and L solves.
   cholmod_common& c = const_cast<SupernodalLlt&>(impl_->llt).cholmod();
   cholmod_factor* L = const_cast<cholmod_factor*>(impl_->llt.factor());
+  if (L == nullptr) throw std::logic_error("SparseCholesky::forwardSolve before factorize");
   Eigen::MatrixXd dense(B);
   cholmod_dense b = Eigen::viewAsCholmod(dense);
   cholmod_dense* pb = cholmod_solve(CHOLMOD_P, L, &b, &c);
-  cholmod_dense* w = cholmod_solve(CHOLMOD_L, L, pb, &c);
+  cholmod_dense* w = pb ? cholmod_solve(CHOLMOD_L, L, pb, &c) : nullptr;
+  if (w == nullptr) {
+    cholmod_free_dense(&pb, &c);
+    throw std::bad_alloc();  // CHOLMOD's only failure here: out of memory
+  }
   const Eigen::Map<const Eigen::MatrixXd> wm(static_cast<const double*>(w->x), B.rows(), B.cols());
   SparseMatrix W = wm.sparseView();
   cholmod_free_dense(&pb, &c);

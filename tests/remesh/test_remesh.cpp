@@ -279,25 +279,31 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
 // Scan noise (examples::noisySphere: 544 "sharp" edges in pieces, 1.08 chain ends per sharp
 // edge) is recognised before any field: the run with the sharp edges is not started, the one
 // without them is the result (one relaxed stage, not two), valid and marked as without sharp
-// features. With the prediction off, the relaxed stage's conflict test finds the same later.
+// features. With the prediction off, the run with them comes first and the result is the same
+// kind (without them), after two relaxed stages or more.
 TEST(Remesh, ScanNoiseSharpEdgesAreDroppedBeforeTheFirstField) {
   const TriMesh mesh = examples::noisySphere();
-  auto relaxedStages = [](const remesh::RemeshResult& r) {
-    return std::count_if(r.stats.stageSeconds.begin(), r.stats.stageSeconds.end(),
-                         [](const auto& s) { return s.first == "relaxed"; });
+  // Relaxed stages over all runs of one call (stats.stageSeconds has the returned run's only).
+  int relaxedStages = 0;
+  auto counting = [&](remesh::RemeshOptions o) {
+    o.onStage = [&](const std::string& stage, double) { relaxedStages += stage == "relaxed"; };
+    return o;
   };
-  const Timed predicted = run(mesh, fastOptions(0.2));
+  const Timed predicted = run(mesh, counting(fastOptions(0.2)));
   expectValidRemesh(mesh, predicted.r, "noisy sphere edge-rel 0.2");
   EXPECT_TRUE(predicted.r.stats.sharpFeaturesDropped);
   EXPECT_EQ(predicted.r.stats.sharpEdges, 0);
-  EXPECT_EQ(relaxedStages(predicted.r), 1);
+  EXPECT_EQ(relaxedStages, 1);  // the run with the sharp edges was not started
   remesh::RemeshOptions o = fastOptions(0.2);
   o.noisySharpFragmentation = std::numeric_limits<double>::infinity();
-  const Timed tested = run(mesh, o);
+  relaxedStages = 0;
+  const Timed tested = run(mesh, counting(o));
   expectValidRemesh(mesh, tested.r, "noisy sphere edge-rel 0.2, no prediction");
   EXPECT_TRUE(tested.r.stats.sharpFeaturesDropped);
-  std::printf("[remesh] noisy sphere edge-rel 0.2: %d quads, %.2f s predicted; %d quads, %.2f s "
-              "by the relaxed stage's test\n",
-              static_cast<int>(predicted.r.quads.numFaces()), predicted.seconds,
-              static_cast<int>(tested.r.quads.numFaces()), tested.seconds);
+  EXPECT_GE(relaxedStages, 2);  // with them first, then without
+  std::printf(
+      "[remesh] noisy sphere edge-rel 0.2: %d quads, %.2f s predicted; %d quads, %.2f s "
+      "and %d relaxed stages without the prediction\n",
+      static_cast<int>(predicted.r.quads.numFaces()), predicted.seconds,
+      static_cast<int>(tested.r.quads.numFaces()), tested.seconds, relaxedStages);
 }
