@@ -69,7 +69,7 @@ double meanEdgeLength(const PolyMesh& q) {
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
-RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
+RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
   RemeshStats& st = out.stats;
@@ -78,7 +78,6 @@ RemeshResult remeshOnce(const TriMesh& mesh, const RemeshOptions& opt,
   const TriMesh& surface = opt.inspectionSurface ? *opt.inspectionSurface : mesh;
   st.onInspectionSurface = opt.inspectionSurface != nullptr;
   st.inputVertices = mesh.numVertices(), st.inputFaces = mesh.numFaces();
-  const Connectivity conn(mesh);
 
   // ---- stages 1-2: features, cross field, cones, cut graph ----
   const field::FeatureGraph features = timer.run("features", [&] {
@@ -332,9 +331,8 @@ namespace {
 // Whether the detected sharp edges are in pieces too short to be creases
 // (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
 // polylines are meant, not noise.
-bool brokenSharpEdges(const TriMesh& mesh, const RemeshOptions& opt) {
+bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Connectivity conn(mesh);
   const field::FeatureGraph kept = field::detectFeatures(mesh, conn, opt.features);
   bool noise = false;
   if (kept.sharpEdges > 0) {  // (otherwise the runs with and without them are the same)
@@ -368,18 +366,19 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
+  const Connectivity conn(mesh);  // of the input, for every run
   std::string first;
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
   bool noisy = opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
-               opt.features.detectSharpEdges && brokenSharpEdges(mesh, opt);
+               opt.features.detectSharpEdges && brokenSharpEdges(mesh, conn, opt);
   const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -412,7 +411,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, o);
+    r = remeshOnce(mesh, conn, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -430,7 +429,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, with);
+      k = remeshOnce(mesh, conn, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),
