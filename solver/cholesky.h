@@ -31,4 +31,10 @@ class SparseCholesky {
   std::unique_ptr<Impl> impl_;
 };
 
+// W' W as a dense matrix, for a W from forwardSolve: its rows are either short (the reach of
+// one local row) or reached by most columns (the top separators of the elimination tree). The
+// long rows go through one dense product, the short ones by their outer products; a generic
+// sparse product spent 1-1.9 s per lazy round on Input_wheel (1100-1560 columns, 2M entries).
+Eigen::MatrixXd gramMatrix(const SparseMatrix& W);
+
 }  // namespace rmiq::solver

@@ -480,7 +480,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     } else {
       W = session.cachedW.leftCols(k);
     }
-    const Eigen::MatrixXd K = Eigen::MatrixXd(SparseMatrix(W.transpose()) * W);
+    const Eigen::MatrixXd K = gramMatrix(W);
     const SparseMatrix Ct = C.transpose();
     Vector a;
     interiorPointInSpan(K, d - C * y, Ct, opt, scaleD, scaleP, a, st);

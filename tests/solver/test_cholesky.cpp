@@ -75,6 +75,27 @@ TEST(SparseCholesky, ForwardSolveGivesTheInverseQuadraticForm) {
   }
 }
 
+// Rows of every length: the long ones (a quarter of the columns and more) go through the dense
+// product, the others through their outer products; both give W'W.
+TEST(SparseCholesky, GramMatrixOfShortAndLongRows) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<Index> col(0, 39);
+  const Index n = 500, k = 40;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Index r = 0; r < n; ++r) {
+    const Index len = r % 50 == 0 ? k : r % 7;  // every 50th row full, the others short or empty
+    for (Index e = 0; e < len; ++e) t.emplace_back(r, len == k ? e : col(rng), u(rng));
+  }
+  SparseMatrix W(n, k);
+  W.setFromTriplets(t.begin(), t.end());
+  const Eigen::MatrixXd expected = Eigen::MatrixXd(W).transpose() * Eigen::MatrixXd(W);
+  const Eigen::MatrixXd K = gramMatrix(W);
+  EXPECT_LE((K - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
+  EXPECT_EQ(K, K.transpose());
+  EXPECT_EQ(gramMatrix(SparseMatrix(n, 0)).size(), 0);
+}
+
 TEST(SparseCholesky, ForwardSolveOfNoColumns) {
   const SparseMatrix A = gridMatrix(5);
   SparseCholesky chol;
