@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Continuous solvers: equality elimination, sparse Cholesky, convex QP (interior point).
-set(RMIQ_SOLVER_DEPS rmiq_mesh Eigen3::Eigen)
+set(RMIQ_SOLVER_DEPS rmiq_mesh Eigen3::Eigen Threads::Threads)
 if(RMIQ_HAVE_CHOLMOD)
   list(APPEND RMIQ_SOLVER_DEPS rmiq_cholmod)
 endif()

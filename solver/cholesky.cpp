@@ -2,8 +2,10 @@
 #include "solver/cholesky.h"
 
 #include <algorithm>
+#include <exception>
 #include <new>
 #include <stdexcept>
+#include <thread>
 
 #ifdef RMIQ_HAVE_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -113,42 +115,72 @@ SparseMatrix SparseCholesky::forwardSolve(const SparseMatrix& B) const {
   const int* rows = static_cast<const int*>(L->s);
   const double* Lx = static_cast<const double*>(L->x);
   const Index n = static_cast<Index>(L->n);
-  Vector x = Vector::Zero(n);
-  std::vector<char> reached(L->nsuper, 0);
-  std::vector<int> reach;
-  std::vector<Eigen::Triplet<double>> out;
-  Vector local, update;
-  for (Index j = 0; j < B.outerSize(); ++j) {
-    reach.clear();
-    for (SparseMatrix::InnerIterator it(B, j); it; ++it) {
-      const int k = tree.position[static_cast<size_t>(it.row())];
-      x[k] += it.value();
-      for (int s = tree.superOf[static_cast<size_t>(k)]; s >= 0 && !reached[static_cast<size_t>(s)];
-           s = tree.parent[static_cast<size_t>(s)]) {
-        reached[static_cast<size_t>(s)] = 1;
-        reach.push_back(s);
+  // Columns [first, last) into `out`; every column by the same operations whichever thread
+  // solves it, so the result does not depend on the split.
+  auto solveColumns = [&](Index first, Index last, std::vector<Eigen::Triplet<double>>& out) {
+    Vector x = Vector::Zero(n);
+    std::vector<char> reached(L->nsuper, 0);
+    std::vector<int> reach;
+    Vector local, update;
+    for (Index j = first; j < last; ++j) {
+      reach.clear();
+      for (SparseMatrix::InnerIterator it(B, j); it; ++it) {
+        const int k = tree.position[static_cast<size_t>(it.row())];
+        x[k] += it.value();
+        for (int s = tree.superOf[static_cast<size_t>(k)];
+             s >= 0 && !reached[static_cast<size_t>(s)]; s = tree.parent[static_cast<size_t>(s)]) {
+          reached[static_cast<size_t>(s)] = 1;
+          reach.push_back(s);
+        }
+      }
+      std::sort(reach.begin(), reach.end());  // a parent has a larger index than its children
+      for (int s : reach) {
+        const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
+        const Eigen::Map<const Eigen::MatrixXd> block(Lx + px[s], nrows, ncols);
+        local = x.segment(k1, ncols);
+        block.topRows(ncols).triangularView<Eigen::Lower>().solveInPlace(local);
+        x.segment(k1, ncols) = local;
+        if (nrows > ncols) {
+          update.noalias() = block.bottomRows(nrows - ncols) * local;
+          const int* below = rows + pi[s] + ncols;
+          for (int r = 0; r < nrows - ncols; ++r) x[below[r]] -= update[r];
+        }
+      }
+      for (int s : reach) {
+        reached[static_cast<size_t>(s)] = 0;
+        for (int k = super[s]; k < super[s + 1]; ++k) {
+          if (x[k] != 0) out.emplace_back(k, j, x[k]);
+          x[k] = 0;
+        }
       }
     }
-    std::sort(reach.begin(), reach.end());  // a parent has a larger index than its children
-    for (int s : reach) {
-      const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
-      const Eigen::Map<const Eigen::MatrixXd> block(Lx + px[s], nrows, ncols);
-      local = x.segment(k1, ncols);
-      block.topRows(ncols).triangularView<Eigen::Lower>().solveInPlace(local);
-      x.segment(k1, ncols) = local;
-      if (nrows > ncols) {
-        update.noalias() = block.bottomRows(nrows - ncols) * local;
-        const int* below = rows + pi[s] + ncols;
-        for (int r = 0; r < nrows - ncols; ++r) x[below[r]] -= update[r];
+  };
+  // Two halves on two threads when there are enough columns to pay for the second one
+  // (igea's lazy rounds: 0.8 s of forward solves for 195 rows).
+  const Index k = B.cols();
+  const unsigned threads =
+      k >= 32 ? std::min(2u, std::max(1u, std::thread::hardware_concurrency())) : 1u;
+  std::vector<Eigen::Triplet<double>> out, second;
+  if (threads > 1) {
+    std::exception_ptr failed;  // (out of memory) rethrown here, not std::terminate
+    std::thread helper([&] {
+      try {
+        solveColumns(k / 2, k, second);
+      } catch (...) {
+        failed = std::current_exception();
       }
+    });
+    try {
+      solveColumns(0, k / 2, out);
+    } catch (...) {
+      helper.join();
+      throw;
     }
-    for (int s : reach) {
-      reached[static_cast<size_t>(s)] = 0;
-      for (int k = super[s]; k < super[s + 1]; ++k) {
-        if (x[k] != 0) out.emplace_back(k, j, x[k]);
-        x[k] = 0;
-      }
-    }
+    helper.join();
+    if (failed) std::rethrow_exception(failed);
+    out.insert(out.end(), second.begin(), second.end());
+  } else {
+    solveColumns(0, k, out);
   }
   SparseMatrix W(n, B.cols());
   W.setFromTriplets(out.begin(), out.end());

@@ -34,7 +34,7 @@ SparseMatrix rightHandSides(Index side, std::mt19937& rng) {
   std::uniform_int_distribution<Index> cell(0, side - 2);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Eigen::Triplet<double>> t;
-  const Index local = 20;
+  const Index local = 40;  // with the two below, enough for forwardSolve's two threads
   for (Index c = 0; c < local; ++c) {
     const Index i = cell(rng), j = cell(rng);
     for (Index v : {i * side + j, i * side + j + 1, (i + 1) * side + j})
@@ -66,10 +66,10 @@ TEST(SparseCholesky, ForwardSolveGivesTheInverseQuadraticForm) {
   const Eigen::MatrixXd dense = Eigen::MatrixXd(chol.forwardSolveDense(B));
   EXPECT_LE((Eigen::MatrixXd(W) - dense).cwiseAbs().maxCoeff(),
             1e-12 * dense.cwiseAbs().maxCoeff());
-  EXPECT_EQ(W.col(20).nonZeros(), 0);  // the empty column stays empty
+  EXPECT_EQ(W.col(40).nonZeros(), 0);  // the empty column stays empty
   // A local column reaches only part of the factor (the point of solving it sparsely).
   Index localMax = 0;
-  for (Index j = 0; j < 20; ++j) localMax = std::max<Index>(localMax, W.col(j).nonZeros());
+  for (Index j = 0; j < 40; ++j) localMax = std::max<Index>(localMax, W.col(j).nonZeros());
   if (std::string(SparseCholesky::backend()) == "cholmod-supernodal") {
     EXPECT_LT(localMax, n / 2);
   }
