@@ -53,6 +53,12 @@ double surfaceArea(const TriMesh& m) {
   return a;
 }
 
+// Whether detected sharp edges that look like scan noise are skipped (the prediction before
+// any field and the relaxed stage's conflict test).
+bool skipsNoisySharpEdges(const RemeshOptions& opt) {
+  return opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure && opt.features.detectSharpEdges;
+}
+
 double meanEdgeLength(const PolyMesh& q) {
   double sum = 0;
   Index count = 0;
@@ -126,8 +132,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const Rem
   // from the map, but their vertices would still be integer points of the search. The run
   // without sharp edges is what remains (remesh() catches this); botijo edge-rel 0.05 spent
   // 98 s in such a search, and 4.1 s in the relaxed solve that is now skipped.
-  const bool noiseStops =
-      opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure && opt.features.detectSharpEdges;
+  const bool noiseStops = skipsNoisySharpEdges(opt);
   ro.stopWhenSharpLinesReleased = noiseStops;
   const param::RelaxedMap relaxed = timer.run("relaxed", [&] {
     return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro);
@@ -324,10 +329,6 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const Rem
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // Whether the detected sharp edges are in pieces too short to be creases
 // (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
 // polylines are meant, not noise.
@@ -371,8 +372,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
-  bool noisy = opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure &&
-               opt.features.detectSharpEdges && brokenSharpEdges(mesh, conn, opt);
+  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt);
   const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();

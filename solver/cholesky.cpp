@@ -158,10 +158,8 @@ SparseMatrix SparseCholesky::forwardSolve(const SparseMatrix& B) const {
   // Two halves on two threads when there are enough columns to pay for the second one
   // (igea's lazy rounds: 0.8 s of forward solves for 195 rows).
   const Index k = B.cols();
-  const unsigned threads =
-      k >= 32 ? std::min(2u, std::max(1u, std::thread::hardware_concurrency())) : 1u;
   std::vector<Eigen::Triplet<double>> out, second;
-  if (threads > 1) {
+  if (k >= 32 && std::thread::hardware_concurrency() > 1) {
     std::exception_ptr failed;  // (out of memory) rethrown here, not std::terminate
     std::thread helper([&] {
       try {
