@@ -2,7 +2,6 @@
 #include "solver/normal_matrix.h"
 
 #include <algorithm>
-#include <stdexcept>
 
 namespace rmiq::solver {
 // Defaults: 4e7 pairs are 160 MB of slots, n = 8000 a dense accumulator of 512 MB.
@@ -41,37 +40,64 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
     return;
   }
   // Pattern: H's lower triangle and every pair of columns that share a row of C (structural,
-  // so a product that happens to cancel keeps its slot).
-  std::vector<Eigen::Triplet<double>> t;
-  for (Index j = 0; j < H.outerSize(); ++j)
-    for (SparseMatrix::InnerIterator it(H, j); it; ++it)
-      if (it.row() >= it.col()) t.emplace_back(it.row(), it.col(), it.value());
-  for (Index r = 0; r < m; ++r) {
-    const int b0 = rowStart_[r], e = rowStart_[r + 1];
-    for (int b = b0; b < e; ++b)
-      for (int a = b; a < e; ++a) t.emplace_back(cols_[a], cols_[b], 0.0);
+  // so a product that happens to cancel keeps its slot), column by column with a marker
+  // (Gustavson's symbolic product): no triplet list. Building 15 M pairs as triplets took
+  // 2.6 s of a 3.2 s interior point (Input_wheel edge-rel 0.05, separator rows of up to 724
+  // terms); the iterations themselves 0.6 s.
+  const size_t terms = cols_.size();
+  std::vector<int> termRow(terms);
+  for (Index r = 0; r < m; ++r)
+    std::fill(termRow.begin() + rowStart_[r], termRow.begin() + rowStart_[r + 1],
+              static_cast<int>(r));
+  // The terms of each column (ascending rows, so slots are written in a cache-friendly order).
+  std::vector<int> colStart(static_cast<size_t>(n) + 1, 0), colTerm(terms);
+  for (int c : cols_) ++colStart[static_cast<size_t>(c) + 1];
+  for (Index j = 0; j < n; ++j) colStart[j + 1] += colStart[j];
+  {
+    std::vector<int> fill(colStart.begin(), colStart.end() - 1);
+    for (size_t t = 0; t < terms; ++t) colTerm[fill[cols_[t]]++] = static_cast<int>(t);
   }
-  m_.resize(H.rows(), H.cols());
-  m_.setFromTriplets(t.begin(), t.end());  // sums duplicates: the values are H's lower part
-  m_.makeCompressed();
-  std::vector<Eigen::Triplet<double>>().swap(t);  // up to 640 MB: freed before the slots
-  hValues_.assign(m_.valuePtr(), m_.valuePtr() + m_.nonZeros());
-  // The slot of each pair: in column cols_[b], the row cols_[a] (rows ascending in a column,
-  // and a walks ascending columns, so one forward scan per b).
-  const int* outer = m_.outerIndexPtr();
-  const int* inner = m_.innerIndexPtr();
+  // Slots are ordered as assemble() reads them: by row, then pairs (b, a >= b) of its terms.
+  std::vector<size_t> pairStart(static_cast<size_t>(m) + 1, 0);
   for (Index r = 0; r < m; ++r) {
-    const int b0 = rowStart_[r], e = rowStart_[r + 1];
-    for (int b = b0; b < e; ++b) {
-      int p = outer[cols_[b]];
-      const int pEnd = outer[cols_[b] + 1];
-      for (int a = b; a < e; ++a) {
-        while (p < pEnd && inner[p] < cols_[a]) ++p;
-        if (p == pEnd || inner[p] != cols_[a]) throw std::logic_error("NormalMatrix: pattern");
-        slot_.push_back(p);
-      }
+    const size_t len = static_cast<size_t>(rowStart_[r + 1] - rowStart_[r]);
+    pairStart[r + 1] = pairStart[r] + len * (len + 1) / 2;
+  }
+  slot_.assign(pairStart[m], 0);
+  const SparseMatrix lowerH = H.triangularView<Eigen::Lower>();
+  std::vector<int> outer(static_cast<size_t>(n) + 1, 0), inner, mark(n, -1), pos(n, 0), column;
+  std::vector<double> values;
+  for (Index j = 0; j < n; ++j) {
+    column.clear();
+    auto add = [&](int i) {
+      if (mark[i] != j) mark[i] = static_cast<int>(j), column.push_back(i);
+    };
+    for (SparseMatrix::InnerIterator it(lowerH, j); it; ++it) add(static_cast<int>(it.row()));
+    for (int p = colStart[j]; p < colStart[j + 1]; ++p) {
+      const int t = colTerm[p], e = rowStart_[termRow[t] + 1];
+      for (int a = t; a < e; ++a) add(cols_[a]);  // columns ascend within a row: all >= j
+    }
+    std::sort(column.begin(), column.end());
+    for (size_t q = 0; q < column.size(); ++q)
+      pos[column[q]] = static_cast<int>(inner.size() + q);
+    inner.insert(inner.end(), column.begin(), column.end());
+    values.resize(inner.size(), 0.0);
+    outer[j + 1] = static_cast<int>(inner.size());
+    for (SparseMatrix::InnerIterator it(lowerH, j); it; ++it) values[pos[it.row()]] += it.value();
+    for (int p = colStart[j]; p < colStart[j + 1]; ++p) {
+      const int t = colTerm[p], r = termRow[t], b0 = rowStart_[r], e = rowStart_[r + 1];
+      const size_t len = static_cast<size_t>(e - b0), k = static_cast<size_t>(t - b0);
+      // pairs (b, a) of row r before b = b0 + k: len + (len - 1) + ... + (len - k + 1)
+      int* out = slot_.data() + pairStart[r] + k * (2 * len - k + 1) / 2;
+      for (int a = t; a < e; ++a) *out++ = pos[cols_[a]];
     }
   }
+  m_.resize(n, n);
+  m_.resizeNonZeros(static_cast<Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), m_.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), m_.innerIndexPtr());
+  std::copy(values.begin(), values.end(), m_.valuePtr());
+  hValues_ = std::move(values);
 }
 
 const SparseMatrix& NormalMatrix::assemble(const Vector& w) {
