@@ -166,6 +166,10 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--stall-nodes", args->options.miqp.stallNodes,
                   "Stop the search after this many relaxations without a better incumbent")
       ->capture_default_str();
+  sub->add_option("--first-incumbent-nodes", args->options.miqp.firstIncumbentNodes,
+                  "At a scale without any valid map yet, stop its search after this many "
+                  "relaxations (the next, finer scale follows)")
+      ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the sampled distances in the check")
       ->capture_default_str();
   sub->add_option("--energy", args->energy,

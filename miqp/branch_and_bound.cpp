@@ -341,6 +341,10 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
       out.stop = "stall";
       break;
     }
+    if (!best.valid && st.nodes - nodes0 >= opt.firstIncumbentNodes) {
+      out.stop = "no_incumbent";
+      break;
+    }
     if (secondsSince(t0) > timeBudget) {
       out.stop = "time_limit";
       break;

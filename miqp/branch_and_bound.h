@@ -30,8 +30,15 @@ struct MiqpOptions {
   Index scaledNodeLimit = 100;  // ... and at each larger scale of the primal heuristic
   // Stop once this many relaxations since the last better incumbent found none (the gap is
   // still reported): the depth-first search rarely improves late (botijo edge-rel 0.05: its
-  // one incumbent after 1 s, then 1000 nodes and 15 s without a better one).
-  Index stallNodes = 200;
+  // one incumbent after 1 s, then 1000 nodes and 15 s without a better one). Measured with
+  // 200 -> 50 on 24 runs of 12 meshes: the same result in 23 (fandisk edge-rel 0.1: E4 15.69 ->
+  // 16.66), botijo 0.2 6.0 -> 4.8 s, fertility 0.2 4.4 -> 2.1 s.
+  Index stallNodes = 50;
+  // ... and, while no incumbent exists at a scale, after this many relaxations: the ladder's
+  // next scale (rounding valid in a few solves) is cheaper than a long search for a first one
+  // (botijo edge-rel 0.1: 860 nodes, 10 s at scale 1 without any, then valid at 2 and 1.41;
+  // with 50: the same map in 5.8 s instead of 15 s; face 0.2 7.1 -> 1.9 s, the same map).
+  Index firstIncumbentNodes = 50;
   double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together
