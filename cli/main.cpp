@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // rmiq: reliable quad meshing with integer-grid maps. Exit codes: mesh/error.h.
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <cstdio>
 #include <map>
@@ -16,10 +17,22 @@ void singleThreadedBlas() {
   if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
 }
 
+// Freed memory stays in the heap for the next stage instead of going back to the kernel: on
+// this VM every first touch of a fresh page is a costly fault (20% of `rmiq param` botijo in
+// the kernel). Measured with `rmiq remesh M --edge-rel 0.05`: botijo relaxed 1.10-1.33 ->
+// 0.90-0.96 s, igea decimate 1.01-1.27 -> 0.61-0.66 s and check-quads 0.52-0.62 -> 0.31-0.33 s;
+// peak memory +2-5%. (32 MB is glibc's largest mmap threshold; larger values are ignored.)
+void keepFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   singleThreadedBlas();
+  keepFreedMemory();
   CLI::App app{"rmiq: reliable quad meshing with integer-grid maps (Bommes et al. 2013)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rmiq 0.1.0");
