@@ -329,6 +329,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
   if (best.valid) ++st.incumbents, st.firstIncumbentSeconds = secondsSince(tStart);
   std::vector<Node> stack{{{}, out.rootBound}};
+  const Clock::time_point tSearch = Clock::now();  // after the rounding
   bool firstNode = true;
   const Index nodes0 = st.nodes;
   Index nodesAtIncumbent = st.nodes;
@@ -341,7 +342,8 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
       out.stop = "stall";
       break;
     }
-    if (!best.valid && st.nodes - nodes0 >= opt.firstIncumbentNodes) {
+    if (!best.valid && (st.nodes - nodes0 >= opt.firstIncumbentNodes ||
+                        secondsSince(tSearch) > opt.firstIncumbentTimeFraction * opt.timeLimit)) {
       out.stop = "no_incumbent";
       break;
     }

@@ -34,11 +34,14 @@ struct MiqpOptions {
   // 200 -> 50 on 24 runs of 12 meshes: the same result in 23 (fandisk edge-rel 0.1: E4 15.69 ->
   // 16.66), botijo 0.2 6.0 -> 4.8 s, fertility 0.2 4.4 -> 2.1 s.
   Index stallNodes = 50;
-  // ... and, while no incumbent exists at a scale, after this many relaxations: the ladder's
-  // next scale (rounding valid in a few solves) is cheaper than a long search for a first one
-  // (botijo edge-rel 0.1: 860 nodes, 10 s at scale 1 without any, then valid at 2 and 1.41;
-  // with 50: the same map in 5.8 s instead of 15 s; face 0.2 7.1 -> 1.9 s, the same map).
-  Index firstIncumbentNodes = 50;
+  // ... and, while no incumbent exists at a scale, after this many relaxations or this
+  // fraction of timeLimit, whichever comes first: the ladder's next scale (rounding valid in a
+  // few solves) is cheaper than a long search for a first one (botijo edge-rel 0.1: 860 nodes,
+  // 10 s at scale 1 without any, then valid at 2 and 1.41), but a cheap search does find one
+  // late (hand_lowres 0.025: after about 150 nodes, 0.3 s; 1736 quads at scale 1.41 with a
+  // cap of 50 nodes, 889 at scale 1 without).
+  Index firstIncumbentNodes = 200;
+  double firstIncumbentTimeFraction = 0.1;
   double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together
