@@ -78,8 +78,7 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
       for (int a = t; a < e; ++a) add(cols_[a]);  // columns ascend within a row: all >= j
     }
     std::sort(column.begin(), column.end());
-    for (size_t q = 0; q < column.size(); ++q)
-      pos[column[q]] = static_cast<int>(inner.size() + q);
+    for (size_t q = 0; q < column.size(); ++q) pos[column[q]] = static_cast<int>(inner.size() + q);
     inner.insert(inner.end(), column.begin(), column.end());
     values.resize(inner.size(), 0.0);
     outer[j + 1] = static_cast<int>(inner.size());

@@ -49,6 +49,31 @@ TEST(NormalMatrix, EqualsHPlusCtWCOnEveryWeightVector) {
   }
 }
 
+TEST(NormalMatrix, DenseRowsAndAHessianStoredAsItsLowerTriangle) {
+  // Separator rows in the reduced variables reach most columns (Input_wheel: up to 724 terms
+  // of 2120); slots of dense and short rows interleave in every column.
+  std::mt19937 rng(11);
+  const Index n = 30, m = 25;
+  const SparseMatrix B = randomSparse(n, n, 0.1, rng);
+  SparseMatrix full = SparseMatrix(B * SparseMatrix(B.transpose()));
+  for (Index i = 0; i < n; ++i) full.coeffRef(i, i) += 1;
+  const SparseMatrix lowerOnly = full.triangularView<Eigen::Lower>();
+  SparseMatrix C = randomSparse(m, n, 0.08, rng);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (Index r : {0, 7, 24})
+    for (Index j = 0; j < n; ++j) C.coeffRef(r, j) = u(rng);  // dense rows
+  NormalMatrix normal(lowerOnly, C);
+  Vector w(m);
+  for (Index i = 0; i < m; ++i) w[i] = 0.5 + i;
+  const Eigen::MatrixXd expected =
+      Eigen::MatrixXd(full + SparseMatrix(C.transpose()) * w.asDiagonal() * C);
+  const Eigen::MatrixXd lower = Eigen::MatrixXd(normal.assemble(w));
+  for (Index j = 0; j < n; ++j)
+    for (Index i = j; i < n; ++i)
+      EXPECT_NEAR(lower(i, j), expected(i, j), 1e-9 * (1 + std::fabs(expected(i, j))))
+          << i << "," << j;
+}
+
 TEST(NormalMatrix, RowsWithoutTermsAndEmptyHKeepTheDiagonalPattern) {
   SparseMatrix H(3, 3);
   H.insert(0, 0) = 2;
