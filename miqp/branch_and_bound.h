@@ -31,8 +31,9 @@ struct MiqpOptions {
   // Stop once this many relaxations since the last better incumbent found none (the gap is
   // still reported): the depth-first search rarely improves late (botijo edge-rel 0.05: its
   // one incumbent after 1 s, then 1000 nodes and 15 s without a better one). Measured with
-  // 200 -> 50 on 24 runs of 12 meshes: the same result in 23 (fandisk edge-rel 0.1: E4 15.69 ->
-  // 16.66), botijo 0.2 6.0 -> 4.8 s, fertility 0.2 4.4 -> 2.1 s.
+  // 200 -> 50 on 24 runs of 11 meshes: the same map in 22 (fandisk edge-rel 0.1: E4 15.69 ->
+  // 16.66; 3holes 0.2: 69 quads at scale 1 instead of 94 at 1.41), botijo 0.2 6.0 -> 4.8 s,
+  // fertility 0.2 4.4 -> 2.1 s.
   Index stallNodes = 50;
   // ... and, while no incumbent exists at a scale, after this many relaxations or this
   // fraction of timeLimit, whichever comes first: the ladder's next scale (rounding valid in a
