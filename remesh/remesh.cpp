@@ -53,10 +53,15 @@ double surfaceArea(const TriMesh& m) {
   return a;
 }
 
+// Whether a run without the detected sharp edges may replace the run with them.
+bool mayDropSharpEdges(const RemeshOptions& opt) {
+  return opt.dropFeaturesOnFailure && opt.features.detectSharpEdges;
+}
+
 // Whether detected sharp edges that look like scan noise are skipped (the prediction before
 // any field and the relaxed stage's conflict test).
 bool skipsNoisySharpEdges(const RemeshOptions& opt) {
-  return opt.skipNoisySharpEdges && opt.dropFeaturesOnFailure && opt.features.detectSharpEdges;
+  return opt.skipNoisySharpEdges && mayDropSharpEdges(opt);
 }
 
 double meanEdgeLength(const PolyMesh& q) {
@@ -373,7 +378,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
   bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt);
-  const double sharpLimit = opt.dropFeaturesOnFailure && opt.features.detectSharpEdges
+  const double sharpLimit = mayDropSharpEdges(opt)
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
@@ -388,15 +393,14 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
       const bool farTooFine =
           r.valid && (r.stats.scale > s || (r.stats.requestedQuads > 0 &&
                                             r.quads.numFaces() > s * s * r.stats.requestedQuads));
-      if ((r.valid && !farTooFine) || !opt.dropFeaturesOnFailure ||
-          !opt.features.detectSharpEdges ||
+      if ((r.valid && !farTooFine) || !mayDropSharpEdges(opt) ||
           r.stats.sharpEdges == 0)  // without detection the run would be the same
         return r;
       first =
           r.valid ? "valid only on a " + std::to_string(r.stats.scale) + "x finer grid" : r.message;
     } catch (const Error& e) {
       // Unsupported: a cone of valence <= 0 enclosed by sharp edges (field/singularities.h).
-      if (!opt.dropFeaturesOnFailure || !opt.features.detectSharpEdges ||
+      if (!mayDropSharpEdges(opt) ||
           (e.code() != ErrorCode::SolverFailure && e.code() != ErrorCode::Unsupported))
         throw;
       first = e.what();
