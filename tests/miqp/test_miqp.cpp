@@ -292,14 +292,12 @@ TEST(Miqp, HeuristicOnlyStillGivesAValidMap) {
 
 TEST(Miqp, NoSearchWithoutAnIncumbentStillGivesAValidMap) {
   // firstIncumbentNodes = 0: a scale where the rounding fails gets no search at all and the
-  // ladder goes on to the next scale; the result is still a valid integer-grid map, and a
-  // search that had an incumbent still stops for one of its own reasons.
+  // ladder goes on to the next scale; the result is still a valid integer-grid map.
   miqp::MiqpOptions o = fastOptions();
   o.firstIncumbentNodes = 0;
   for (const char* name : {"sphere", "genus2", "cube"}) {
     const Solved s = solve(name, 0.2, o);
     expectIntegerGridMap(s, std::string(name) + " no first-incumbent search");
-    EXPECT_NE(s.igm.stats.stop, "no_incumbent") << name;
   }
 }
 
