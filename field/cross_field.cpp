@@ -12,7 +12,7 @@
 #include "mesh/error.h"
 
 #ifdef RMIQ_HAVE_CHOLMOD
-#include <Eigen/CholmodSupport>
+#include "solver/split_cholesky.h"
 #endif
 
 namespace rmiq::field {
@@ -107,18 +107,23 @@ bool factorize(Solver& solver, const SpMat& A) {
   solver.compute(A);
   return solver.info() == Eigen::Success;
 }
+#ifdef RMIQ_HAVE_CHOLMOD
+bool factorize(solver::SplitCholesky<Complex>& solver, const SpMat& A) {
+  return solver.factorize(A);
+}
+#endif
 
 struct System {
-  SpMat A;                 // free-face block, shifted
-  CVec b;                  // right-hand side from constraints and curvature targets
-  CVec mass;               // normalized face areas of the free faces
+  SpMat A;                      // free-face block, shifted
+  CVec b;                       // right-hand side from constraints and curvature targets
+  CVec mass;                    // normalized face areas of the free faces
   std::vector<char> eigenFace;  // free face in a component that needs inverse iteration
 };
 
 }  // namespace
 
-CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
-                             const CrossFieldOptions& options) {
+CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
+                             const FeatureGraph& features, const CrossFieldOptions& options) {
   const Index nf = mesh.numFaces();
   const FieldGeometry geo = computeFieldGeometry(mesh, conn);
   CrossField out;
@@ -133,7 +138,8 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, cons
       for (int i = 0; i < 3; ++i) {
         const Index h = 3 * f + i;
         if (!features.isFeatureEdge[conn.edge(h)]) continue;
-        const double len = (mesh.positions[conn.to(h)] - mesh.positions[conn.from(h)]).squaredNorm();
+        const double len =
+            (mesh.positions[conn.to(h)] - mesh.positions[conn.from(h)]).squaredNorm();
         if (len > best) {
           best = len;
           out.angle[f] = geo.alpha[h];
@@ -209,8 +215,10 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, cons
     if (fj != kInvalid) diag[fj] += w;
     if (fi != kInvalid && fj != kInvalid) {
       // z^H A z contains conj(z_j) A_ji z_i with A_ji = -w omega.
-      if (fj > fi) trip.emplace_back(fj, fi, -w * omega);
-      else trip.emplace_back(fi, fj, -w * std::conj(omega));
+      if (fj > fi)
+        trip.emplace_back(fj, fi, -w * omega);
+      else
+        trip.emplace_back(fi, fj, -w * std::conj(omega));
     } else if (fi != kInvalid) {
       sys.b[fi] += w * std::conj(omega) * z[j];
     } else if (fj != kInvalid) {
@@ -244,7 +252,8 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, cons
 
   auto run = [&](auto& solver) {
     if (!factorize(solver, sys.A))
-      throw Error(ErrorCode::SolverFailure, "cross field: factorization of the smoothness matrix failed");
+      throw Error(ErrorCode::SolverFailure,
+                  "cross field: factorization of the smoothness matrix failed");
     CVec x = solver.solve(sys.b);
     if (anyEigen) {
       CVec y = CVec::Zero(nFree);
@@ -295,11 +304,12 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, cons
   };
 #ifdef RMIQ_HAVE_CHOLMOD
   if (options.useCholmod) {
-    Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> solver;
-    // One ordering (AMD) instead of CHOLMOD's default of trying several.
-    solver.cholmod().nmethods = 1;
-    solver.cholmod().method[0].ordering = CHOLMOD_AMD;
-    out.solver = "cholmod-supernodal";
+    // Two parts on two threads for large meshes (solver/split_cholesky.h); AMD orderings.
+    solver::SplitCholesky<Complex> solver;
+    if (!solver.analyzePattern(sys.A))
+      throw Error(ErrorCode::SolverFailure,
+                  "cross field: analysis of the smoothness matrix failed");
+    out.solver = solver.separatorSize() > 0 ? "cholmod-supernodal-split" : "cholmod-supernodal";
     run(solver);
     return out;
   }
@@ -314,7 +324,8 @@ CrossField crossFieldFromDirections(const TriMesh& mesh, const std::vector<Vec3>
   const Index nf = mesh.numFaces();
   if (static_cast<Index>(directions.size()) != nf)
     throw Error(ErrorCode::Mismatch, "cross field has " + std::to_string(directions.size()) +
-                                        " directions, the mesh has " + std::to_string(nf) + " faces");
+                                         " directions, the mesh has " + std::to_string(nf) +
+                                         " faces");
   CrossField out;
   out.angle.resize(nf);
   out.constrained.assign(nf, 0);
@@ -326,7 +337,7 @@ CrossField crossFieldFromDirections(const TriMesh& mesh, const std::vector<Vec3>
     const double x = d.dot(e1), y = d.dot(e2), len = d.norm();
     if (!(len > 0) || !std::isfinite(len) || std::hypot(x, y) < kMinTangentFraction * len)
       throw Error(ErrorCode::Mismatch, "cross field: the direction of face " + std::to_string(f) +
-                                          " is zero, not finite or normal to the face");
+                                           " is zero, not finite or normal to the face");
     out.angle[f] = std::atan2(y, x);
   }
   return out;
@@ -341,8 +352,9 @@ std::vector<Vec3> fieldDirections(const TriMesh& mesh, const CrossField& field) 
   return d;
 }
 
-double maxFeatureMisalignment(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
-                              const CrossField& field, bool allEdges) {
+double maxFeatureMisalignment(const TriMesh& mesh, const Connectivity& conn,
+                              const FeatureGraph& features, const CrossField& field,
+                              bool allEdges) {
   const FieldGeometry geo = computeFieldGeometry(mesh, conn);
   double worst = 0;
   for (Index f = 0; f < mesh.numFaces(); ++f) {

@@ -26,22 +26,27 @@
 namespace rmiq::field {
 
 struct CrossFieldOptions {
-  bool alignToFeatures = true;      // hard constraints on faces at feature (incl. boundary) edges
-  double curvatureWeight = 0.0;     // soft alignment to principal curvature directions; 0 = off, ~0.1 moderate
-  int maxInverseIterations = 30;    // unconstrained components (inverse iteration)
-  double inverseIterationTol = 1e-5;  // stop when the Rayleigh quotient (energy) changes by less (relative)
-  bool useCholmod = true;           // CHOLMOD supernodal factorization when built with it
+  bool alignToFeatures = true;  // hard constraints on faces at feature (incl. boundary) edges
+  double curvatureWeight =
+      0.0;  // soft alignment to principal curvature directions; 0 = off, ~0.1 moderate
+  int maxInverseIterations = 30;  // unconstrained components (inverse iteration)
+  // Stop when the Rayleigh quotient (the energy) changes by less (relative). The smallest
+  // eigenvalues are nearly degenerate, so later iterations only turn the field within an
+  // almost equally smooth space: at 1e-3 botijo stops after 10 iterations instead of the 30
+  // of 1e-5, its energy 0.7% higher, with the same 68 cones (igea 8 instead of 14, 20 cones).
+  double inverseIterationTol = 1e-3;
+  bool useCholmod = true;  // CHOLMOD supernodal factorization when built with it
 };
 
 struct CrossField {
-  std::vector<double> angle;        // per face: one direction of the cross, in the face frame
-  std::vector<char> constrained;    // per face: 1 if hard-constrained to a feature edge
-  int inverseIterations = 0;        // done for unconstrained components (0 if none)
-  std::string solver;               // "cholmod-supernodal", "simplicial-ldlt", "user", ...
+  std::vector<double> angle;      // per face: one direction of the cross, in the face frame
+  std::vector<char> constrained;  // per face: 1 if hard-constrained to a feature edge
+  int inverseIterations = 0;      // done for unconstrained components (0 if none)
+  std::string solver;             // "cholmod-supernodal", "simplicial-ldlt", "user", ...
 };
 
-CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
-                             const CrossFieldOptions& options = {});
+CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
+                             const FeatureGraph& features, const CrossFieldOptions& options = {});
 
 // A user-supplied field (the paper's method takes the field as input): one 3D direction per
 // face, projected into the face plane. Throws Error(Mismatch) if the count differs from the
@@ -55,7 +60,8 @@ std::vector<Vec3> fieldDirections(const TriMesh& mesh, const CrossField& field);
 // feature edges, over all faces that touch one. Default: the residual of the hard constraint,
 // i.e. per face the best aligned of its feature edges (two feature edges of one triangle
 // need not be orthogonal); with allEdges, every feature edge of every face counts.
-double maxFeatureMisalignment(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
-                              const CrossField& field, bool allEdges = false);
+double maxFeatureMisalignment(const TriMesh& mesh, const Connectivity& conn,
+                              const FeatureGraph& features, const CrossField& field,
+                              bool allEdges = false);
 
 }  // namespace rmiq::field

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Sparse Cholesky for symmetric positive definite systems: CHOLMOD's supernodal LL^T
-// (SuiteSparse) when available, Eigen's SimplicialLLT otherwise. The symbolic analysis is
-// done once per sparsity pattern and reused by every numeric factorization.
+// (SuiteSparse) when available, split in two parts on two threads for large systems
+// (solver/split_cholesky.h); Eigen's SimplicialLLT otherwise. The symbolic analysis is done
+// once per sparsity pattern and reused by every numeric factorization.
 #pragma once
 #include <Eigen/Dense>
 #include <memory>
@@ -24,6 +25,7 @@ class SparseCholesky {
   // that B' A^-1 B = W' W. The rows of W are in the factor's order.
   SparseMatrix forwardSolve(const SparseMatrix& B) const;
   SparseMatrix forwardSolveDense(const SparseMatrix& B) const;  // the same, by dense solves
+  Index separatorSize() const;  // of the two-way split (0: one factorization)
   static const char* backend();
 
  private:
