@@ -30,11 +30,11 @@ struct CrossFieldOptions {
   double curvatureWeight =
       0.0;  // soft alignment to principal curvature directions; 0 = off, ~0.1 moderate
   int maxInverseIterations = 30;  // unconstrained components (inverse iteration)
-  // Stop when the Rayleigh quotient (the energy) changes by less (relative). The smallest
-  // eigenvalues are nearly degenerate, so later iterations only turn the field within an
-  // almost equally smooth space: at 1e-3 botijo stops after 10 iterations instead of the 30
-  // of 1e-5, its energy 0.7% higher, with the same 68 cones (igea 8 instead of 14, 20 cones).
-  double inverseIterationTol = 1e-3;
+  // Stop when the Rayleigh quotient (the energy) changes by less (relative). Not looser: at
+  // 1e-3 botijo stopped after 10 iterations instead of 30 (energy 0.7% higher, the same 68
+  // cones), but rolling_stage's field (19 iterations, 48 cones instead of 50) folded on the
+  // surface at edge-rel 0.01 until a 2x finer grid (42534 quads instead of 10172).
+  double inverseIterationTol = 1e-5;
   bool useCholmod = true;  // CHOLMOD supernodal factorization when built with it
 };
 

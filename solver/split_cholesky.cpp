@@ -123,6 +123,20 @@ struct SplitCholesky<Scalar>::Impl {
   bool split() const { return parts.size() == 2; }
   Index k() const { return static_cast<Index>(separator.size()); }
 
+  // One part of all unknowns, no separator.
+  bool analyzeWhole(const SparseMatrix& A) {
+    parts.clear();
+    separator.clear();
+    sepEntries.clear();
+    auto part = std::make_unique<SplitPart<Scalar>>();
+    part->global.resize(static_cast<size_t>(n));
+    for (Index i = 0; i < n; ++i) part->global[static_cast<size_t>(i)] = static_cast<int>(i);
+    part->interior = static_cast<int>(n);
+    buildPart(A, *part);
+    parts.push_back(std::move(part));
+    return analyzePart(*parts[0]);
+  }
+
   // Bi's lower triangle from the lower triangle of A (local order), with its source positions.
   void buildPart(const SparseMatrix& A, SplitPart<Scalar>& part) const {
     std::vector<int> local(static_cast<size_t>(n), -1);
@@ -297,9 +311,10 @@ bool SplitCholesky<Scalar>::analyzePattern(const SparseMatrix& Ain) {
     const auto ns = cholmod_bisect(&B, nullptr, 0, 1, side.data(), &whole.common.c);
     Index count[3] = {0, 0, 0};
     for (int s : side) ++count[s >= 0 && s <= 2 ? s : 2];
-    split =
-        ns > 0 && whole.common.c.status == CHOLMOD_OK && count[0] > 0 && count[1] > 0 &&
-        static_cast<double>(count[2]) <= m.options.maxSeparatorFraction * static_cast<double>(m.n);
+    split = ns > 0 && whole.common.c.status == CHOLMOD_OK && count[0] > 0 && count[1] > 0 &&
+            static_cast<double>(count[2]) <=
+                m.options.maxSeparatorFraction * static_cast<double>(m.n) &&
+            count[2] <= m.options.maxSeparator;
     // The parts must not touch (a separator's definition; checked, not assumed).
     for (Index c = 0; split && c < A.outerSize(); ++c)
       for (typename SparseMatrix::InnerIterator it(A, c); it; ++it)
@@ -338,13 +353,7 @@ bool SplitCholesky<Scalar>::analyzePattern(const SparseMatrix& Ain) {
     m.separator.clear();
     m.sepEntries.clear();
   }
-  auto part = std::make_unique<SplitPart<Scalar>>();
-  part->global.resize(static_cast<size_t>(m.n));
-  for (Index i = 0; i < m.n; ++i) part->global[static_cast<size_t>(i)] = static_cast<int>(i);
-  part->interior = static_cast<int>(m.n);
-  m.buildPart(A, *part);
-  m.parts.push_back(std::move(part));
-  return m.analyzePart(*m.parts[0]);
+  return m.analyzeWhole(A);
 }
 
 template <class Scalar>
@@ -361,10 +370,14 @@ bool SplitCholesky<Scalar>::factorize(const SparseMatrix& Ain) {
   }
   const SparseMatrix& A = *Ap;
   if (!m.split()) return m.factored = m.factorPart(A, *m.parts[0]);
+  // A split that fails (a part, or the Schur complement by rounding on a nearly singular A)
+  // falls back to one factorization, so the split never refuses a matrix the plain
+  // factorization accepts.
+  auto whole = [&] { return m.factored = m.analyzeWhole(A) && m.factorPart(A, *m.parts[0]); };
   bool ok[2] = {false, false};
   onTwoThreads([&] { ok[0] = m.factorPart(A, *m.parts[0]); },
                [&] { ok[1] = m.factorPart(A, *m.parts[1]); });
-  if (!ok[0] || !ok[1]) return false;
+  if (!ok[0] || !ok[1]) return whole();
   // S = C1 + C2 - ASS, Ci = Lss,i Lss,i^H in the separator's order.
   const Index k = m.k();
   Dense<Scalar> S = Dense<Scalar>::Zero(k, k);
@@ -385,7 +398,8 @@ bool SplitCholesky<Scalar>::factorize(const SparseMatrix& Ain) {
   }
   for (const auto& e : m.sepEntries) S(e.row, e.col) -= A.valuePtr()[e.source];
   m.schur.compute(S);  // reads the lower triangle
-  return m.factored = m.schur.info() == Eigen::Success;
+  if (m.schur.info() != Eigen::Success) return whole();
+  return m.factored = true;
 }
 
 template <class Scalar>

@@ -26,6 +26,7 @@ namespace rmiq::solver {
 struct SplitCholeskyOptions {
   Index minSize = 30000;               // smaller systems: one factorization
   double maxSeparatorFraction = 0.02;  // a separator of more unknowns than this fraction: one
+  Index maxSeparator = 2000;           // nor more than this many (its dense blocks: 3 k^2 scalars)
   bool split = true;                   // false: always one factorization
 };
 
@@ -43,7 +44,7 @@ class SplitCholesky {
   // Symbolic analysis (partition, orderings) for the pattern of A; false if CHOLMOD failed.
   bool analyzePattern(const SparseMatrix& A);
   // Numeric factorization of an A with the analysed pattern; false if A is not positive
-  // definite (or CHOLMOD failed).
+  // definite (or CHOLMOD failed). A split that fails is redone as one factorization.
   bool factorize(const SparseMatrix& A);
   Vector solve(const Vector& b) const;
   // W = L^-1 P B for a sparse B, so that B^H A^-1 B = W^H W (the rows of W are in an order of

@@ -118,7 +118,7 @@ TEST(SplitCholesky, ForwardSolveGivesTheInverseQuadraticForm) {
   EXPECT_EQ(W.col(local + 1).nonZeros(), 0);
 }
 
-TEST(SplitCholesky, IndefiniteMatrixIsReported) {
+TEST(SplitCholesky, IndefiniteMatrixIsReportedAfterTheFallback) {
   std::mt19937 rng(3);
   const Index side = 40;
   auto A = gridMatrix<double>(side, 0.0, rng);
@@ -127,6 +127,13 @@ TEST(SplitCholesky, IndefiniteMatrixIsReported) {
   ASSERT_TRUE(split.analyzePattern(A));
   EXPECT_FALSE(split.factorize(A));
   EXPECT_THROW(split.solve(Eigen::VectorXd::Ones(A.rows())), std::logic_error);
+  // The failed split was redone as one factorization, which serves the same pattern after.
+  EXPECT_EQ(split.separatorSize(), 0);
+  for (Index i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += 1.5;
+  ASSERT_TRUE(split.factorize(A));
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  const Eigen::SparseMatrix<double> full = A.selfadjointView<Eigen::Lower>();
+  EXPECT_LE((full * split.solve(b) - b).norm(), 1e-10 * b.norm());
 }
 
 TEST(SplitCholesky, SmallSystemsAreOneFactorization) {
