@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Stages 1-2: feature graph, smoothest cross field, matchings and cones, cut graph + chart layout.
-set(RMIQ_FIELD_DEPS rmiq_mesh Eigen3::Eigen)
+set(RMIQ_FIELD_DEPS rmiq_mesh rmiq_solver Eigen3::Eigen)
 if(RMIQ_HAVE_CHOLMOD)
-  list(APPEND RMIQ_FIELD_DEPS rmiq_cholmod rmiq_solver)
+  list(APPEND RMIQ_FIELD_DEPS rmiq_cholmod)
 endif()
 rmiq_add_stage(field
   SOURCES features.cpp field_geometry.cpp cross_field.cpp singularities.cpp cut_graph.cpp

@@ -305,7 +305,7 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
 #ifdef RMIQ_HAVE_CHOLMOD
   if (options.useCholmod) {
     // Two parts on two threads for large meshes (solver/split_cholesky.h); AMD orderings.
-    solver::SplitCholesky<Complex> solver;
+    solver::SplitCholesky<Complex> solver(options.cholesky);
     if (!solver.analyzePattern(sys.A))
       throw Error(ErrorCode::SolverFailure,
                   "cross field: analysis of the smoothness matrix failed");

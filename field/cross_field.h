@@ -22,6 +22,7 @@
 #include "field/features.h"
 #include "mesh/connectivity.h"
 #include "mesh/meshes.h"
+#include "solver/split_cholesky.h"
 
 namespace rmiq::field {
 
@@ -35,7 +36,8 @@ struct CrossFieldOptions {
   // cones), but rolling_stage's field (19 iterations, 48 cones instead of 50) folded on the
   // surface at edge-rel 0.01 until a 2x finer grid (42534 quads instead of 10172).
   double inverseIterationTol = 1e-5;
-  bool useCholmod = true;  // CHOLMOD supernodal factorization when built with it
+  bool useCholmod = true;                 // CHOLMOD supernodal factorization when built with it
+  solver::SplitCholeskyOptions cholesky;  // its two-way split on two threads for large meshes
 };
 
 struct CrossField {

@@ -11,6 +11,7 @@
 #include "mesh/error.h"
 #include "mesh/examples.h"
 #include "mesh/topology.h"
+#include "solver/cholesky.h"
 #include "tests/field/field_test_util.h"
 
 namespace rmiq::field {
@@ -284,6 +285,37 @@ TEST(CrossField, SimplicialFallbackAgreesWithDefaultSolver) {
   EXPECT_LT(worst, 1e-6);
   EXPECT_EQ(computeMatchingsAndCones(m, conn, g, a).matching,
             computeMatchingsAndCones(m, conn, g, b).matching);
+}
+
+// The two-way split Cholesky (forced on a small mesh) gives the same field and cones as one
+// factorization, with genus 3's inverse iteration and the cube's constraints.
+TEST(CrossField, SplitCholeskyAgreesWithOneFactorization) {
+  if (std::string(solver::SparseCholesky::backend()) != "cholmod-supernodal") GTEST_SKIP();
+  for (const TriMesh& m : {examples::genus(3), examples::cube()}) {
+    const Connectivity conn(m);
+    const FeatureGraph g = detectFeatures(m, conn);
+    CrossFieldOptions o;
+    const CrossField a = computeCrossField(m, conn, g, o);
+    o.cholesky.minSize = 100;
+    o.cholesky.maxSeparatorFraction = 0.2;
+    const CrossField b = computeCrossField(m, conn, g, o);
+    EXPECT_EQ(a.solver, "cholmod-supernodal");
+    EXPECT_EQ(b.solver, "cholmod-supernodal-split");
+    EXPECT_EQ(a.inverseIterations, b.inverseIterations);
+    double worst = 0;
+    for (Index f = 0; f < m.numFaces(); ++f)
+      worst = std::max(worst, std::abs(wrapAngle(4 * (a.angle[f] - b.angle[f]))));
+    EXPECT_LT(worst, 1e-6);
+    const Singularities sa = computeMatchingsAndCones(m, conn, g, a);
+    const Singularities sb = computeMatchingsAndCones(m, conn, g, b);
+    EXPECT_EQ(sa.quarters, sb.quarters);  // the same cones
+    // On the cube 48 halfedges around the corner cones get another matching: a flip under a
+    // 1e-6 change of the field means the transported crosses there differ by almost exactly
+    // half a quarter turn (a tie). Genus 3 has no such tie.
+    if (g.featureVertices.empty()) {
+      EXPECT_EQ(sa.matching, sb.matching);
+    }
+  }
 }
 
 // Unconstrained smoothest field on a curved closed surface (no features, no boundary).
