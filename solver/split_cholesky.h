@@ -25,11 +25,11 @@ namespace rmiq::solver {
 
 struct SplitCholeskyOptions {
   // Smaller systems: one factorization. The split's results differ from one factorization's
-  // in the last bits, and the remesher's coarse scale ladder is chaotic in them: from 30000 on
-  // (botijo, face, rolling_stage and Input_wheel split too) all 22 sweep results measured for
-  // them changed and Input_wheel failed at 3 sizes (one folded quad left at the 3M-quad
-  // budget). From 150000 on only igea-sized systems split, where it pays most (igea 268k
-  // unknowns: field 2.7 -> 1.9 s, relaxed 2.8 -> 2.0 s; botijo's 82k saved 0.25 s of 2.8).
+  // in the last bits, and the remesher's coarse scale ladder is chaotic in them: with the
+  // split from 30000 on (botijo, face, rolling_stage and Input_wheel split too), all 18 sweep
+  // results of the first three changed, their quads by a geometric mean factor of 1.02, 1.37
+  // and 1.18 (face 0.2: 343 -> 1222). From 150000 on only igea-sized systems split, where it
+  // pays most (igea 268k unknowns: field 2.7 -> 2.2-2.6 s, relaxed 2.8 -> 2.2-2.4 s).
   Index minSize = 150000;
   double maxSeparatorFraction = 0.02;  // a separator of more unknowns than this fraction: one
   Index maxSeparator = 2000;           // nor more than this many (its dense blocks: 3 k^2 scalars)
