@@ -2,11 +2,16 @@
 #include "verify/bvh.h"
 
 #include <algorithm>
+#include <exception>
 #include <limits>
 #include <numeric>
+#include <thread>
 
 namespace rmiq::verify {
 namespace {
+
+// Trees of at least this many triangles build their two halves on two threads.
+constexpr Index kParallelBuild = 100000;
 
 double boxDistanceSquared(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
@@ -62,7 +67,9 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Triangle3& t) {
 TriangleBvh::TriangleBvh(std::vector<Triangle3> triangles) : triangles_(std::move(triangles)) {
   order_.resize(triangles_.size());
   std::iota(order_.begin(), order_.end(), 0);
-  nodes_.reserve(2 * triangles_.size() / 4 + 2);
+  // Leaves hold 2-4 triangles (a range of 5-8 is split in halves), so at most n/2
+  // leaves and n nodes.
+  nodes_.reserve(triangles_.size() + 1);
   centroid_.resize(triangles_.size()), lo_.resize(triangles_.size()), hi_.resize(triangles_.size());
   for (size_t i = 0; i < triangles_.size(); ++i) {
     const Triangle3& t = triangles_[i];
@@ -70,13 +77,13 @@ TriangleBvh::TriangleBvh(std::vector<Triangle3> triangles) : triangles_(std::mov
     lo_[i] = t.a.cwiseMin(t.b).cwiseMin(t.c);
     hi_[i] = t.a.cwiseMax(t.b).cwiseMax(t.c);
   }
-  if (!triangles_.empty()) build(0, size());
+  if (!triangles_.empty()) build(0, size(), nodes_, 0);
   centroid_ = {}, lo_ = {}, hi_ = {};
 }
 
-Index TriangleBvh::build(Index begin, Index end) {
-  const Index id = static_cast<Index>(nodes_.size());
-  nodes_.emplace_back();
+Index TriangleBvh::build(Index begin, Index end, std::vector<Node>& nodes, int depth) {
+  const Index id = static_cast<Index>(nodes.size());
+  nodes.emplace_back();
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   Vec3 clo = lo, chi = hi;
   for (Index i = begin; i < end; ++i) {
@@ -84,9 +91,9 @@ Index TriangleBvh::build(Index begin, Index end) {
     lo = lo.cwiseMin(lo_[k]), hi = hi.cwiseMax(hi_[k]);
     clo = clo.cwiseMin(centroid_[k]), chi = chi.cwiseMax(centroid_[k]);
   }
-  nodes_[id].lo = lo, nodes_[id].hi = hi;
+  nodes[id].lo = lo, nodes[id].hi = hi;
   if (end - begin <= 4) {
-    nodes_[id].begin = begin, nodes_[id].end = end;
+    nodes[id].begin = begin, nodes[id].end = end;
     return id;
   }
   int axis;
@@ -94,9 +101,39 @@ Index TriangleBvh::build(Index begin, Index end) {
   const Index mid = begin + (end - begin) / 2;
   std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                    [&](Index x, Index y) { return centroid_[x][axis] < centroid_[y][axis]; });
-  const Index l = build(begin, mid);
-  const Index r = build(mid, end);
-  nodes_[id].left = l, nodes_[id].right = r;
+  // The root's right half of a large tree on a second thread, into its own nodes appended
+  // after the left half's: the same array as one thread builds (the halves touch disjoint
+  // ranges of order_).
+  if (depth == 0 && end - begin >= kParallelBuild && std::thread::hardware_concurrency() > 1) {
+    std::vector<Node> right;
+    std::exception_ptr failed;
+    std::thread helper([&] {
+      try {
+        right.reserve(static_cast<size_t>(end - mid) + 1);
+        build(mid, end, right, depth + 1);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    });
+    Index l = 0;
+    try {
+      l = build(begin, mid, nodes, depth + 1);
+    } catch (...) {
+      helper.join();
+      throw;
+    }
+    helper.join();
+    if (failed) std::rethrow_exception(failed);
+    const Index offset = static_cast<Index>(nodes.size());
+    for (Node& n : right)
+      if (n.left != kInvalid) n.left += offset, n.right += offset;
+    nodes.insert(nodes.end(), right.begin(), right.end());
+    nodes[id].left = l, nodes[id].right = offset;
+    return id;
+  }
+  const Index l = build(begin, mid, nodes, depth + 1);
+  const Index r = build(mid, end, nodes, depth + 1);
+  nodes[id].left = l, nodes[id].right = r;
   return id;
 }
 
@@ -120,8 +157,10 @@ ClosestHit TriangleBvh::closest(const Vec3& p) const {
     const double dl = boxDistanceSquared(p, nodes_[n.left].lo, nodes_[n.left].hi);
     const double dr = boxDistanceSquared(p, nodes_[n.right].lo, nodes_[n.right].hi);
     // Visit the nearer child first (pushed last).
-    if (dl < dr) stack[top++] = n.right, stack[top++] = n.left;
-    else stack[top++] = n.left, stack[top++] = n.right;
+    if (dl < dr)
+      stack[top++] = n.right, stack[top++] = n.left;
+    else
+      stack[top++] = n.left, stack[top++] = n.right;
   }
   return best;
 }
@@ -137,7 +176,8 @@ void TriangleBvh::within(const Vec3& p, double maxDistanceSquared, std::vector<I
     if (boxDistanceSquared(p, n.lo, n.hi) > maxDistanceSquared) continue;
     if (n.left == kInvalid) {
       for (Index i = n.begin; i < n.end; ++i)
-        if ((closestPointOnTriangle(p, triangles_[order_[i]]) - p).squaredNorm() <= maxDistanceSquared)
+        if ((closestPointOnTriangle(p, triangles_[order_[i]]) - p).squaredNorm() <=
+            maxDistanceSquared)
           out.push_back(order_[i]);
       continue;
     }

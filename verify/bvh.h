@@ -37,7 +37,7 @@ class TriangleBvh {
     Index left = kInvalid, right = kInvalid;  // children, or kInvalid for a leaf
     Index begin = 0, end = 0;                 // leaf range in order_
   };
-  Index build(Index begin, Index end);
+  Index build(Index begin, Index end, std::vector<Node>& nodes, int depth);
   std::vector<Triangle3> triangles_;
   std::vector<Vec3> centroid_, lo_, hi_;  // per triangle, only during the build
   std::vector<Index> order_;

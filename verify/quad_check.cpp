@@ -274,13 +274,14 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     r.flippedQuads = static_cast<Index>(std::count(flipped.begin(), flipped.end(), 1));
 
     // Two-sided sampled distances.
-    const std::vector<Triangle3> qTris = fanTriangles(q);
-    const TriangleBvh qBvh(qTris);
+    std::vector<Triangle3> qTris = fanTriangles(q);
     const Index n = options.samples;
     const auto qPts = samplePoints(qTris, referenced, n, options.seed);
     const auto rPts =
         samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
-    const OneSided qr = oneSidedDistance(qPts, qTris.empty() ? 0 : n, refBvh, options.threads);
+    const bool qEmpty = qTris.empty();
+    const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
+    const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
     const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
     r.hausdorff = std::max(qr.max, rq.max);
     r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;

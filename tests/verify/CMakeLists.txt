@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-add_executable(test_verify test_quad_check.cpp test_map_check.cpp)
+add_executable(test_verify test_quad_check.cpp test_map_check.cpp test_bvh.cpp)
 target_link_libraries(test_verify PRIVATE rmiq_test_support)
 gtest_discover_tests(test_verify DISCOVERY_TIMEOUT 60)
 
