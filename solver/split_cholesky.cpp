@@ -2,11 +2,11 @@
 #include "solver/split_cholesky.h"
 
 #include <algorithm>
-#include <exception>
 #include <new>
 #include <stdexcept>
 #include <thread>
 
+#include "mesh/two_threads.h"
 #include "solver/supernodal.h"
 
 namespace rmiq::solver {
@@ -18,27 +18,6 @@ constexpr int kXtype = std::is_same_v<Scalar, double> ? CHOLMOD_REAL : CHOLMOD_C
 
 template <class Scalar>
 using Dense = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-
-// f0 here and f1 on a second thread; an exception of either (out of memory) is rethrown here.
-template <class F0, class F1>
-void onTwoThreads(F0&& f0, F1&& f1) {
-  std::exception_ptr failed;
-  std::thread helper([&] {
-    try {
-      f1();
-    } catch (...) {
-      failed = std::current_exception();
-    }
-  });
-  try {
-    f0();
-  } catch (...) {
-    helper.join();
-    throw;
-  }
-  helper.join();
-  if (failed) std::rethrow_exception(failed);
-}
 
 struct Common {
   cholmod_common c;

@@ -2,10 +2,11 @@
 #include "verify/bvh.h"
 
 #include <algorithm>
-#include <exception>
 #include <limits>
 #include <numeric>
 #include <thread>
+
+#include "mesh/two_threads.h"
 
 namespace rmiq::verify {
 namespace {
@@ -106,24 +107,12 @@ Index TriangleBvh::build(Index begin, Index end, std::vector<Node>& nodes, int d
   // ranges of order_).
   if (depth == 0 && end - begin >= kParallelBuild && std::thread::hardware_concurrency() > 1) {
     std::vector<Node> right;
-    std::exception_ptr failed;
-    std::thread helper([&] {
-      try {
-        right.reserve(static_cast<size_t>(end - mid) + 1);
-        build(mid, end, right, depth + 1);
-      } catch (...) {
-        failed = std::current_exception();
-      }
-    });
     Index l = 0;
-    try {
-      l = build(begin, mid, nodes, depth + 1);
-    } catch (...) {
-      helper.join();
-      throw;
-    }
-    helper.join();
-    if (failed) std::rethrow_exception(failed);
+    onTwoThreads([&] { l = build(begin, mid, nodes, depth + 1); },
+                 [&] {
+                   right.reserve(static_cast<size_t>(end - mid) + 1);
+                   build(mid, end, right, depth + 1);
+                 });
     const Index offset = static_cast<Index>(nodes.size());
     for (Node& n : right)
       if (n.left != kInvalid) n.left += offset, n.right += offset;
