@@ -214,18 +214,15 @@ struct SplitCholesky<Scalar>::Impl {
     part.Lss = Dense<Scalar>::Zero(nk, nk);
     const cholmod_factor& L = *part.L;
     if (!L.is_super) return false;
-    const int* super = static_cast<const int*>(L.super);
-    const int* pi = static_cast<const int*>(L.pi);
-    const int* px = static_cast<const int*>(L.px);
-    const int* rows = static_cast<const int*>(L.s);
-    const Scalar* x = static_cast<const Scalar*>(L.x);
-    for (size_t s = 0; s < L.nsuper; ++s) {
-      const int k1 = super[s], k2 = super[s + 1], nrows = pi[s + 1] - pi[s];
+    const Supernodes<Scalar> sn(L);
+    for (size_t s = 0; s < sn.count; ++s) {
+      const int k1 = sn.firstColumn(s), k2 = k1 + sn.columns(s);
       if (k2 <= part.interior) continue;
+      const Eigen::Map<const Dense<Scalar>> b = sn.block(s);
+      const int* rows = sn.rowIndex(s);
       for (int j = std::max(k1, part.interior); j < k2; ++j)
-        for (int i = j - k1; i < nrows; ++i)
-          part.Lss(rows[pi[s] + i] - part.interior, j - part.interior) =
-              x[px[s] + static_cast<Index>(j - k1) * nrows + i];
+        for (int i = j - k1; i < sn.height(s); ++i)
+          part.Lss(rows[i] - part.interior, j - part.interior) = b(i, j - k1);
     }
     return true;
   }

@@ -43,6 +43,65 @@ inline SupernodeTree supernodeTree(const cholmod_factor& L) {
   return t;
 }
 
+// The supernodes of a CHOLMOD supernodal LL^H factor: supernode s holds the factor columns
+// [firstColumn(s), firstColumn(s) + columns(s)) as a dense column-major block of height(s)
+// rows, its diagonal block on top, the rows below it listed by rowsBelow(s).
+template <class Scalar>
+struct Supernodes {
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+  explicit Supernodes(const cholmod_factor& L)
+      : count(L.nsuper),
+        super(static_cast<const int*>(L.super)),
+        pi(static_cast<const int*>(L.pi)),
+        px(static_cast<const int*>(L.px)),
+        rows(static_cast<const int*>(L.s)),
+        x(static_cast<const Scalar*>(L.x)) {}
+
+  int firstColumn(size_t s) const { return super[s]; }
+  int columns(size_t s) const { return super[s + 1] - super[s]; }
+  int height(size_t s) const { return pi[s + 1] - pi[s]; }
+  const int* rowIndex(size_t s) const { return rows + pi[s]; }
+  const int* rowsBelow(size_t s) const { return rowIndex(s) + columns(s); }
+  Eigen::Map<const Mat> block(size_t s) const {
+    return Eigen::Map<const Mat>(x + px[s], height(s), columns(s));
+  }
+
+  // Forward substitution through s: its columns of x := diagonal block^-1 x, then the rows
+  // below lose the block below times them.
+  void forwardStep(size_t s, Eigen::Ref<Vec> v, Vec& update) const {
+    const int k1 = firstColumn(s), ncols = columns(s), nrows = height(s);
+    const Eigen::Map<const Mat> b = block(s);
+    auto vs = v.segment(k1, ncols);
+    b.topRows(ncols).template triangularView<Eigen::Lower>().solveInPlace(vs);
+    if (nrows > ncols) {
+      update.noalias() = b.bottomRows(nrows - ncols) * vs;
+      const int* below = rowsBelow(s);
+      for (int r = 0; r < nrows - ncols; ++r) v[below[r]] -= update[r];
+    }
+  }
+
+  // Backward substitution through s (with L^H): its columns of x lose the block below's
+  // adjoint times the rows below, then := diagonal block^-H x.
+  void backwardStep(size_t s, Eigen::Ref<Vec> v, Vec& gathered) const {
+    const int k1 = firstColumn(s), ncols = columns(s), nrows = height(s);
+    const Eigen::Map<const Mat> b = block(s);
+    auto vs = v.segment(k1, ncols);
+    if (nrows > ncols) {
+      gathered.resize(nrows - ncols);
+      const int* below = rowsBelow(s);
+      for (int r = 0; r < nrows - ncols; ++r) gathered[r] = v[below[r]];
+      vs.noalias() -= b.bottomRows(nrows - ncols).adjoint() * gathered;
+    }
+    b.topRows(ncols).template triangularView<Eigen::Lower>().adjoint().solveInPlace(vs);
+  }
+
+  size_t count;
+  const int *super, *pi, *px, *rows;
+  const Scalar* x;
+};
+
 // Columns [first, last) of W = L^-1 P B into `out` (rows in factor order). Column by column:
 // only the supernodes on the paths from the column's entries to the roots are touched (in
 // increasing order, which is bottom-up), each with a dense triangular solve of its diagonal
@@ -53,17 +112,12 @@ template <class Scalar>
 void supernodalForward(const cholmod_factor& L, const SupernodeTree& tree,
                        const Eigen::SparseMatrix<Scalar>& B, Index first, Index last,
                        std::vector<Eigen::Triplet<Scalar>>& out) {
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
-  const Scalar* Lx = static_cast<const Scalar*>(L.x);
+  using Vec = typename Supernodes<Scalar>::Vec;
+  const Supernodes<Scalar> sn(L);
   Vec x = Vec::Zero(static_cast<Index>(L.n));
   std::vector<char> reached(L.nsuper, 0);
   std::vector<int> reach;
-  Vec local, update;
+  Vec update;
   for (Index j = first; j < last; ++j) {
     reach.clear();
     for (typename Eigen::SparseMatrix<Scalar>::InnerIterator it(B, j); it; ++it) {
@@ -76,21 +130,10 @@ void supernodalForward(const cholmod_factor& L, const SupernodeTree& tree,
       }
     }
     std::sort(reach.begin(), reach.end());  // a parent has a larger index than its children
-    for (int s : reach) {
-      const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
-      const Eigen::Map<const Mat> block(Lx + px[s], nrows, ncols);
-      local = x.segment(k1, ncols);
-      block.topRows(ncols).template triangularView<Eigen::Lower>().solveInPlace(local);
-      x.segment(k1, ncols) = local;
-      if (nrows > ncols) {
-        update.noalias() = block.bottomRows(nrows - ncols) * local;
-        const int* below = rows + pi[s] + ncols;
-        for (int r = 0; r < nrows - ncols; ++r) x[below[r]] -= update[r];
-      }
-    }
+    for (int s : reach) sn.forwardStep(static_cast<size_t>(s), x, update);
     for (int s : reach) {
       reached[static_cast<size_t>(s)] = 0;
-      for (int k = super[s]; k < super[s + 1]; ++k) {
+      for (int k = sn.firstColumn(s); k < sn.firstColumn(s) + sn.columns(s); ++k) {
         if (x[k] != Scalar(0)) out.emplace_back(k, j, x[k]);
         x[k] = Scalar(0);
       }
@@ -104,51 +147,18 @@ void supernodalForward(const cholmod_factor& L, const SupernodeTree& tree,
 // one after the other.)
 template <class Scalar>
 void supernodalSolveL(const cholmod_factor& L, Scalar* xp) {
-  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
-  const Scalar* Lx = static_cast<const Scalar*>(L.x);
-  Eigen::Map<Vec> x(xp, static_cast<Index>(L.n));
-  Vec update;
-  for (size_t s = 0; s < L.nsuper; ++s) {
-    const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
-    const Eigen::Map<const Mat> block(Lx + px[s], nrows, ncols);
-    auto xs = x.segment(k1, ncols);
-    block.topRows(ncols).template triangularView<Eigen::Lower>().solveInPlace(xs);
-    if (nrows > ncols) {
-      update.noalias() = block.bottomRows(nrows - ncols) * xs;
-      const int* below = rows + pi[s] + ncols;
-      for (int r = 0; r < nrows - ncols; ++r) x[below[r]] -= update[r];
-    }
-  }
+  const Supernodes<Scalar> sn(L);
+  Eigen::Map<typename Supernodes<Scalar>::Vec> x(xp, static_cast<Index>(L.n));
+  typename Supernodes<Scalar>::Vec update;
+  for (size_t s = 0; s < sn.count; ++s) sn.forwardStep(s, x, update);
 }
 
 template <class Scalar>
 void supernodalSolveLt(const cholmod_factor& L, Scalar* xp) {
-  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
-  const Scalar* Lx = static_cast<const Scalar*>(L.x);
-  Eigen::Map<Vec> x(xp, static_cast<Index>(L.n));
-  Vec gathered;
-  for (size_t s = L.nsuper; s-- > 0;) {
-    const int k1 = super[s], ncols = super[s + 1] - k1, nrows = pi[s + 1] - pi[s];
-    const Eigen::Map<const Mat> block(Lx + px[s], nrows, ncols);
-    auto xs = x.segment(k1, ncols);
-    if (nrows > ncols) {
-      gathered.resize(nrows - ncols);
-      const int* below = rows + pi[s] + ncols;
-      for (int r = 0; r < nrows - ncols; ++r) gathered[r] = x[below[r]];
-      xs.noalias() -= block.bottomRows(nrows - ncols).adjoint() * gathered;
-    }
-    block.topRows(ncols).template triangularView<Eigen::Lower>().adjoint().solveInPlace(xs);
-  }
+  const Supernodes<Scalar> sn(L);
+  Eigen::Map<typename Supernodes<Scalar>::Vec> x(xp, static_cast<Index>(L.n));
+  typename Supernodes<Scalar>::Vec gathered;
+  for (size_t s = sn.count; s-- > 0;) sn.backwardStep(s, x, gathered);
 }
 
 }  // namespace rmiq::solver
