@@ -19,6 +19,15 @@ constexpr int kXtype = std::is_same_v<Scalar, double> ? CHOLMOD_REAL : CHOLMOD_C
 template <class Scalar>
 using Dense = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
+// A itself, or a compressed copy in `storage`: the parts read A's values by position.
+template <class SparseMatrix>
+const SparseMatrix& compressedOf(const SparseMatrix& A, SparseMatrix& storage) {
+  if (A.isCompressed()) return A;
+  storage = A;
+  storage.makeCompressed();
+  return storage;
+}
+
 struct Common {
   cholmod_common c;
   Common() {
@@ -67,6 +76,9 @@ struct SplitPart {
     if (L) cholmod_free_factor(&L, &common.c);
   }
   int size() const { return static_cast<int>(global.size()); }
+  void ensureTree() {  // after each analysis, on the first sparse forward solve
+    if (tree.parent.size() != L->nsuper) tree = supernodeTree(*L);
+  }
   cholmod_sparse view() {
     cholmod_sparse s{};
     s.nrow = s.ncol = global.size();
@@ -102,17 +114,26 @@ struct SplitCholesky<Scalar>::Impl {
   bool split() const { return parts.size() == 2; }
   Index k() const { return static_cast<Index>(separator.size()); }
 
-  // One part of all unknowns, no separator.
-  bool analyzeWhole(const SparseMatrix& A) {
+  void clearSplit() {
     parts.clear();
     separator.clear();
     sepEntries.clear();
+  }
+
+  // A part of all unknowns, no separator.
+  std::unique_ptr<SplitPart<Scalar>> wholePart(const SparseMatrix& A) const {
     auto part = std::make_unique<SplitPart<Scalar>>();
     part->global.resize(static_cast<size_t>(n));
     for (Index i = 0; i < n; ++i) part->global[static_cast<size_t>(i)] = static_cast<int>(i);
     part->interior = static_cast<int>(n);
     buildPart(A, *part);
-    parts.push_back(std::move(part));
+    return part;
+  }
+
+  // One factorization, no separator.
+  bool analyzeWhole(const SparseMatrix& A) {
+    clearSplit();
+    parts.push_back(wholePart(A));
     return analyzePart(*parts[0]);
   }
 
@@ -261,33 +282,21 @@ SplitCholesky<Scalar>::~SplitCholesky() = default;
 template <class Scalar>
 bool SplitCholesky<Scalar>::analyzePattern(const SparseMatrix& Ain) {
   Impl& m = *impl_;
-  const SparseMatrix* Ap = &Ain;
-  SparseMatrix compressed;
-  if (!Ain.isCompressed()) {
-    compressed = Ain;
-    compressed.makeCompressed();
-    Ap = &compressed;
-  }
-  const SparseMatrix& A = *Ap;
+  SparseMatrix storage;
+  const SparseMatrix& A = compressedOf(Ain, storage);
   m.n = A.rows();
-  m.parts.clear();
-  m.separator.clear();
-  m.sepEntries.clear();
+  m.clearSplit();
   m.factored = false;
   std::vector<int> side(static_cast<size_t>(m.n), 0);  // 0, 1 or 2 (separator)
   bool split =
       m.options.split && m.n >= m.options.minSize && std::thread::hardware_concurrency() > 1;
   if (split) {
-    SplitPart<Scalar> whole;  // the pattern for METIS
-    whole.global.resize(static_cast<size_t>(m.n));
-    for (Index i = 0; i < m.n; ++i) whole.global[static_cast<size_t>(i)] = static_cast<int>(i);
-    whole.interior = static_cast<int>(m.n);
-    m.buildPart(A, whole);
-    cholmod_sparse B = whole.view();
-    const auto ns = cholmod_bisect(&B, nullptr, 0, 1, side.data(), &whole.common.c);
+    const auto whole = m.wholePart(A);  // the pattern for METIS
+    cholmod_sparse B = whole->view();
+    const auto ns = cholmod_bisect(&B, nullptr, 0, 1, side.data(), &whole->common.c);
     Index count[3] = {0, 0, 0};
     for (int s : side) ++count[s >= 0 && s <= 2 ? s : 2];
-    split = ns > 0 && whole.common.c.status == CHOLMOD_OK && count[0] > 0 && count[1] > 0 &&
+    split = ns > 0 && whole->common.c.status == CHOLMOD_OK && count[0] > 0 && count[1] > 0 &&
             static_cast<double>(count[2]) <=
                 m.options.maxSeparatorFraction * static_cast<double>(m.n) &&
             count[2] <= m.options.maxSeparator;
@@ -325,9 +334,6 @@ bool SplitCholesky<Scalar>::analyzePattern(const SparseMatrix& Ain) {
     onTwoThreads([&] { ok[0] = m.analyzePart(*m.parts[0]); },
                  [&] { ok[1] = m.analyzePart(*m.parts[1]); });
     if (ok[0] && ok[1]) return true;
-    m.parts.clear();
-    m.separator.clear();
-    m.sepEntries.clear();
   }
   return m.analyzeWhole(A);
 }
@@ -337,14 +343,8 @@ bool SplitCholesky<Scalar>::factorize(const SparseMatrix& Ain) {
   Impl& m = *impl_;
   m.factored = false;
   if (m.parts.empty()) throw std::logic_error("SplitCholesky::factorize before analyzePattern");
-  const SparseMatrix* Ap = &Ain;
-  SparseMatrix compressed;
-  if (!Ain.isCompressed()) {
-    compressed = Ain;
-    compressed.makeCompressed();
-    Ap = &compressed;
-  }
-  const SparseMatrix& A = *Ap;
+  SparseMatrix storage;
+  const SparseMatrix& A = compressedOf(Ain, storage);
   if (!m.split()) return m.factored = m.factorPart(A, *m.parts[0]);
   // A split that fails (a part, or the Schur complement by rounding on a nearly singular A)
   // falls back to one factorization, so the split never refuses a matrix the plain
@@ -422,7 +422,7 @@ typename SplitCholesky<Scalar>::SparseMatrix SplitCholesky<Scalar>::forwardSolve
   std::vector<Triplet> out;
   if (!m.split()) {
     SplitPart<Scalar>& part = *m.parts[0];
-    if (part.tree.parent.size() != part.L->nsuper) part.tree = supernodeTree(*part.L);
+    part.ensureTree();
     // Two halves of the columns on two threads when there are enough to pay for the second.
     const Index cols = B.cols();
     if (cols >= 32 && std::thread::hardware_concurrency() > 1) {
@@ -443,7 +443,7 @@ typename SplitCholesky<Scalar>::SparseMatrix SplitCholesky<Scalar>::forwardSolve
   std::vector<Dense<Scalar>> trailing(2);
   auto run = [&](size_t p) {
     SplitPart<Scalar>& part = *m.parts[p];
-    if (part.tree.parent.size() != part.L->nsuper) part.tree = supernodeTree(*part.L);
+    part.ensureTree();
     std::vector<int> local(static_cast<size_t>(m.n), -1);
     for (int l = 0; l < part.interior; ++l) local[static_cast<size_t>(part.global[l])] = l;
     std::vector<Triplet> t;
