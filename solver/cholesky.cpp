@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "solver/cholesky.h"
 
-#include <algorithm>
-#include <stdexcept>
+#include <new>
 
 #ifdef RMIQ_HAVE_CHOLMOD
 #include "solver/split_cholesky.h"
