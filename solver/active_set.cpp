@@ -27,6 +27,7 @@ void givens(double a, double b, double& c, double& s, double& r) {
 struct WorkingSet {
   Eigen::MatrixXd J, R;
   Index q = 0;
+  Vector work;  // workspace of the reflections (J's rows)
 
   // d = J' n for the normal n = row i of C, scaled by `scale`.
   Vector project(const RowMatrix& C, Index i, double scale) const {
@@ -36,18 +37,20 @@ struct WorkingSet {
     return d;
   }
 
-  // Appends the normal with d = J' n: rotate d's tail into its entry q (the same rotations on
-  // J's columns), then d's head is the new column of R.
-  bool add(Vector d) {
-    const Index n = J.cols();
-    for (Index j = n - 1; j > q; --j) {
-      if (d[j] == 0) continue;
-      double c, s, r;
-      givens(d[j - 1], d[j], c, s, r);
-      d[j - 1] = r, d[j] = 0;
-      const Vector a = J.col(j - 1), b = J.col(j);
-      J.col(j - 1) = c * a + s * b;
-      J.col(j) = -s * a + c * b;
+  // Appends the normal with d = J' n: one Householder reflection maps d's tail onto its entry
+  // q (the same reflection on J's trailing columns keeps J2 an H-orthonormal basis of the
+  // complement), then d's head is the new column of R. One reflection is a matrix-vector
+  // product and a rank-1 update; the n - q Givens rotations it replaces cost 1.5 times the
+  // flops in column-pair sweeps (half of the branch-and-bound's time on botijo).
+  bool add(Vector& d) {
+    const Index n = J.cols(), k = n - q;
+    if (k > 1) {
+      auto tail = d.tail(k);
+      double tau = 0, beta = 0;
+      tail.makeHouseholderInPlace(tau, beta);
+      J.rightCols(k).applyHouseholderOnTheRight(tail.tail(k - 1), tau, work.data());
+      tail[0] = beta;
+      tail.tail(k - 1).setZero();
     }
     if (std::fabs(d[q]) <= 1e-14 * d.head(q + 1).norm() || d[q] == 0) return false;
     R.col(q).head(q + 1) = d.head(q + 1);
@@ -69,9 +72,13 @@ struct WorkingSet {
         R(j + 1, k) = -s * a + c * b;
       }
       R(j + 1, j) = 0;
-      const Vector a = J.col(j), b = J.col(j + 1);
-      J.col(j) = c * a + s * b;
-      J.col(j + 1) = -s * a + c * b;
+      double* a = J.col(j).data();
+      double* b = J.col(j + 1).data();
+      for (Index i = 0; i < J.rows(); ++i) {
+        const double ai = a[i], bi = b[i];
+        a[i] = c * ai + s * bi;
+        b[i] = -s * ai + c * bi;
+      }
     }
     R.col(q - 1).head(q).setZero();
     --q;
@@ -90,6 +97,7 @@ ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& J0, const Vector& yFr
   for (Index i = 0; i < m; ++i) norm[i] = C.row(i).norm();
   WorkingSet ws;
   ws.J = J0;
+  ws.work.resize(n);
   ws.R = Eigen::MatrixXd::Zero(n, n);
   std::vector<Index> active;  // rows of the working set, in the order of R's columns
   Vector u;                   // their multipliers (for the normalized rows)
@@ -122,7 +130,7 @@ ActiveSetResult solveDenseActiveSet(const Eigen::MatrixXd& J0, const Vector& yFr
         out.message = "the active-set method reached its iteration limit";
         return out;
       }
-      const Vector dp = ws.project(C, p, 1 / norm[p]);
+      Vector dp = ws.project(C, p, 1 / norm[p]);
       const Index q = ws.q;
       const Vector z = ws.J.rightCols(n - q) * dp.tail(n - q);
       const Vector r = ws.R.topLeftCorner(q, q).triangularView<Eigen::Upper>().solve(dp.head(q));

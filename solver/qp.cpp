@@ -113,6 +113,51 @@ SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
   return M;
 }
 
+// L^-T for the lower triangular L (in the lower triangle of `L`), by blocks of columns: block
+// column [s, e) of the upper triangular inverse has rows < e only, so each is a triangular
+// solve with the leading e x e block (a third of the flops of a solve with the identity).
+Eigen::MatrixXd inverseTransposeOfLower(const Eigen::MatrixXd& L) {
+  const Index n = L.rows();
+  constexpr Index kBlock = 32;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  for (Index s = 0; s < n; s += kBlock) {
+    const Index e = std::min(n, s + kBlock);
+    J.block(s, s, e - s, e - s).setIdentity();
+    L.topLeftCorner(e, e).triangularView<Eigen::Lower>().transpose().solveInPlace(
+        J.block(0, s, e, e - s));
+  }
+  return J;
+}
+
+// The original variable of each column if T only selects variables (one entry 1 per column,
+// as after eliminating fixes x_k = v), else empty.
+std::vector<Index> selectedColumns(const SparseMatrix& T) {
+  std::vector<Index> kept;
+  kept.reserve(static_cast<size_t>(T.cols()));
+  for (Index j = 0; j < T.cols(); ++j) {
+    SparseMatrix::InnerIterator it(T, j);
+    if (!it || it.value() != 1.0) return {};
+    kept.push_back(static_cast<Index>(it.row()));
+    if (++it) return {};
+  }
+  return kept;
+}
+
+// Q restricted to the rows and columns `kept` (T' Q T for the selection T, without products).
+SparseMatrix principalSubmatrix(const SparseMatrix& Q, const std::vector<Index>& kept) {
+  std::vector<Index> newOf(static_cast<size_t>(Q.rows()), kInvalid);
+  for (size_t j = 0; j < kept.size(); ++j)
+    newOf[static_cast<size_t>(kept[j])] = static_cast<Index>(j);
+  std::vector<Eigen::Triplet<double>> t;
+  for (size_t j = 0; j < kept.size(); ++j)
+    for (SparseMatrix::InnerIterator it(Q, kept[j]); it; ++it)
+      if (const Index i = newOf[static_cast<size_t>(it.row())]; i != kInvalid && it.value() != 0)
+        t.emplace_back(i, static_cast<Index>(j), it.value());
+  SparseMatrix H(static_cast<Index>(kept.size()), static_cast<Index>(kept.size()));
+  H.setFromTriplets(t.begin(), t.end());
+  return H;
+}
+
 }  // namespace
 
 QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
@@ -125,22 +170,31 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
   m.sub = eliminateEqualities(p.numVariables(), p.equalities, opt.pivotTolerance);
   if (!m.sub.consistent) return;
   const SparseMatrix Tt = m.sub.T.transpose();
-  m.H = (Tt * p.Q * m.sub.T).pruned();
+  const std::vector<Index> kept = selectedColumns(m.sub.T);
+  // Fixed variables (branch-and-bound nodes): H is Q without their rows and columns.
+  m.H = kept.empty() && m.sub.T.cols() > 0 ? SparseMatrix((Tt * p.Q * m.sub.T).pruned())
+                                           : principalSubmatrix(p.Q, kept);
   m.h = Tt * (p.c + p.Q * m.sub.x0);
   if (m.H.rows() == 0) {  // the equalities determine everything
     m.factored = true;
     m.yFree = Vector::Zero(0);
     return;
   }
+  if (m.H.rows() <= opt.maxDenseActiveSet) {
+    // Small: H = L L' densely, J = L^-T once per Hessian (every solve of the session starts
+    // the active set from it). No sparse factorization: for a few hundred unknowns its
+    // analysis cost as much as the dense one (branch-and-bound nodes).
+    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
+    if (llt.info() == Eigen::Success) {
+      m.factored = true;
+      m.yFree = llt.solve(-m.h);
+      m.denseJ = inverseTransposeOfLower(llt.matrixLLT());
+      return;
+    }
+  }
   m.chol.analyzePattern(m.H);
   m.factored = m.chol.factorize(m.H);
   if (m.factored) m.yFree = m.chol.solve(-m.h);
-  if (m.factored && m.H.rows() <= opt.maxDenseActiveSet) {
-    // J = L^-T once per Hessian (every solve of the session starts the active set from it).
-    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
-    if (llt.info() == Eigen::Success)
-      m.denseJ = llt.matrixU().solve(Eigen::MatrixXd::Identity(m.H.rows(), m.H.rows()));
-  }
 }
 
 QpSession::~QpSession() = default;

@@ -221,3 +221,52 @@ TEST(Qp, SparseLaplacianWithPinAndBounds) {
   EXPECT_GE(r.minInequalitySlack, -1e-7);
   EXPECT_NEAR(r.x[1901], 10.0, 1e-6);  // the last bound is active
 }
+
+// Node-sized problems (a few hundred unknowns, many active rows: several blocks of the dense
+// factor's inverse, long reflections in the active set): the dense active set agrees with the
+// interior point, with the fixes x_k = v (a selection of the free variables, the
+// branch-and-bound nodes) and with a coupling equality (the general elimination).
+TEST(Qp, ActiveSetAgreesWithInteriorPointOnNodeSizedProblems) {
+  std::mt19937 rng(99);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Index n = 150, m = 260;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Index i = 0; i < n; ++i) {  // a ring Laplacian plus a diagonal, with random weights
+    const double w = 0.5 + unit(rng);
+    const Index j = (i + 1) % n;
+    t.emplace_back(i, i, w + 0.01), t.emplace_back(j, j, w);
+    t.emplace_back(i, j, -w), t.emplace_back(j, i, -w);
+  }
+  for (bool coupled : {false, true}) {
+    QuadraticProblem p;
+    p.Q.resize(n, n);
+    p.Q.setFromTriplets(t.begin(), t.end());
+    p.c.resize(n);
+    for (Index i = 0; i < n; ++i) p.c[i] = 5 * gauss(rng);
+    Vector xf(n);
+    for (Index i = 0; i < n; ++i) xf[i] = gauss(rng);
+    for (Index i = 0; i < n; i += 10) {  // fixes
+      p.equalities.push_back({{{i, 1.0}}, xf[i]});
+      if (coupled && i + 5 < n)
+        p.equalities.push_back({{{i + 3, 1.0}, {i + 5, -1.0}}, xf[i + 3] - xf[i + 5]});
+    }
+    for (Index k = 0; k < m; ++k) {  // sparse rows, strictly feasible at xf
+      LinearRow row;
+      const Index a = static_cast<Index>(unit(rng) * n) % n, b = (a + 1 + k % 7) % n;
+      row.terms = {{a, gauss(rng)}, {b, gauss(rng)}};
+      row.rhs = row.terms[0].second * xf[a] + row.terms[1].second * xf[b] - 0.01 * unit(rng);
+      p.inequalities.push_back(row);
+    }
+    QpOptions interior;
+    interior.maxDenseActiveSet = 0;
+    const QpResult as = solveQp(p), ip = solveQp(p, interior);
+    ASSERT_EQ(as.status, QpStatus::Optimal) << as.message;
+    ASSERT_EQ(ip.status, QpStatus::Optimal) << ip.message;
+    EXPECT_GT(as.iterations, 20) << "the case should keep many rows active";
+    EXPECT_NEAR(as.objective, ip.objective, 1e-7 * (1 + std::fabs(ip.objective)));
+    EXPECT_LT((as.x - ip.x).lpNorm<Eigen::Infinity>(), 1e-5);
+    EXPECT_GE(as.minInequalitySlack, -1e-9);
+    EXPECT_LT(as.maxEqualityViolation, 1e-9);
+  }
+}
