@@ -2,10 +2,13 @@
 #include "miqp/branch_and_bound.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <limits>
+#include <map>
 #include <optional>
 #include <tuple>
 
@@ -82,8 +85,9 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
 Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
                           const std::function<void(const std::string&)>& log, double step,
-                          Clock::time_point deadline) {
+                          Clock::time_point deadline, const std::atomic<bool>* cancel) {
   const GridProblem& g = red.problem;
+  auto late = [&] { return Clock::now() > deadline || (cancel && cancel->load()); };
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
@@ -193,7 +197,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       return true;
     };
     if (allAtOnce(x, false)) continue;
-    if (Clock::now() > deadline) {  // the fallbacks cost several relaxations each
+    if (late()) {  // the fallbacks cost several relaxations each
       if (log) log("round: class " + std::to_string(cls) + ": out of time for the fallbacks");
       return {};
     }
@@ -223,7 +227,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       int solves = 0;
       constexpr int kMaxSolves = 200;
       while (!open.empty()) {
-        if (++solves > kMaxSolves || Clock::now() > deadline) return false;
+        if (++solves > kMaxSolves || late()) return false;
         std::sort(open.begin(), open.end(), [&](Index a, Index b) {
           return std::fabs(x[a] - roundTo(x[a])) < std::fabs(x[b] - roundTo(x[b]));
         });
@@ -266,9 +270,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       return true;
     };
     // Progressive only on the unit lattice: the coarser lattices are the cheap fallbacks.
-    const bool unit = step == 1.0 && Clock::now() <= deadline;
+    const bool unit = step == 1.0 && !late();
     if (unit && progressive(false)) continue;
-    if (Clock::now() > deadline) return {};  // progressive used the time up
+    if (late()) return {};  // progressive used the time up
     if (solveWithMargins() && allAtOnce(*xMargin, true)) continue;
     if (!unit || !xMargin || !progressive(true)) {
       if (log) log("round: class " + std::to_string(cls) + ": progressive rounding failed too");
@@ -299,7 +303,7 @@ struct SearchResult {
 // Root relaxation, sequential rounding, then depth-first branch and bound within the budget.
 SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
                     const MiqpOptions& opt, Index nodeBudget, double timeBudget, MiqpStats& st,
-                    Clock::time_point tStart) {
+                    Clock::time_point tStart, const std::atomic<bool>* cancel) {
   const Clock::time_point t0 = Clock::now();
   SearchResult out;
   const Index n = g.numVariables();
@@ -323,7 +327,8 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   for (double step : {1.0, 2.0, 4.0}) {
     best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step,
                            t0 + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(0.5 * timeBudget)));
+                                    std::chrono::duration<double>(0.5 * timeBudget)),
+                           cancel);
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
@@ -349,6 +354,10 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     }
     if (secondsSince(t0) > timeBudget) {
       out.stop = "time_limit";
+      break;
+    }
+    if (cancel && cancel->load()) {
+      out.stop = "cancelled";
       break;
     }
     Node node = std::move(stack.back());
@@ -465,35 +474,120 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     double area = 0;  // parametric area of the map: its number of quads
   };
   auto scaleOf = [&](int k) { return opt.problem.scale * std::pow(2.0, 0.5 * k); };
-  auto attempt = [&](int k, bool cheap) -> std::optional<Found> {
+  // One attempt at scale 2^(k/2), without touching shared state (it may run on the second
+  // thread): its statistics and log lines are merged when the ladder takes its result.
+  struct Attempt {
+    std::optional<Found> found;
+    MiqpStats stats;
+    std::vector<std::string> log;
+    std::string message;
+    double rootBound = 0;
+    std::string stop;
+    Index integerVariables = 0, orientationRows = 0;
+    bool cheap = false;
+    bool complete = true;  // false: cancelled on the second thread (its result is not used)
+  };
+  auto run = [&](int k, bool cheap, const std::atomic<bool>* cancel) {
+    Attempt a;
+    a.cheap = cheap;
+    MiqpOptions o = opt;
+    if (opt.log) o.log = [&a](const std::string& line) { a.log.push_back(line); };
     GridProblemOptions po = opt.problem;
     po.scale = scaleOf(k);
     Found f{buildGridProblem(minus, po), {}, k};
-    if (k == 0) {
-      st.integerVariables = static_cast<Index>(f.problem.integerVariables.size());
-      st.orientationRows = static_cast<Index>(f.problem.orientationRows.size());
-    }
+    a.integerVariables = static_cast<Index>(f.problem.integerVariables.size());
+    a.orientationRows = static_cast<Index>(f.problem.orientationRows.size());
     const Index nodes = k == 0 ? opt.nodeLimit : cheap ? 0 : opt.scaledNodeLimit;
     const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
-    f.result = search(f.problem, sep, opt, nodes, time, st, t0);
-    const SearchResult& r = f.result;
+    f.result = search(f.problem, sep, o, nodes, time, a.stats, t0, cancel);
+    a.rootBound = f.result.rootBound;
+    a.message = f.result.message;
+    a.stop = f.result.stop;
+    if (f.result.best.valid) {
+      f.area = parametricArea(f.problem.cornerUV(f.result.best.x));
+      a.found = std::move(f);
+    }
+    return a;
+  };
+  // The ladder's next steps after scale 1 are scale 2 and then 1.41 (when scale 1 has no valid
+  // map or a poor one): on a small M_- the second core runs them while scale 1 searches. The
+  // attempts are deterministic (node budgets; their time limits are not reached on small
+  // problems), so the result is the one of the sequential ladder. Once the ladder moves past
+  // them, what is left of them is cancelled; a cancelled attempt is never used.
+  std::atomic<bool> cancelAhead{false};
+  std::promise<Attempt> promise2;
+  std::promise<std::optional<Attempt>> promise1;  // nothing when scale 2 had no valid map
+  std::future<Attempt> ahead2;
+  std::future<std::optional<Attempt>> ahead1;
+  std::future<void> worker;
+  auto merge = [&](int k, Attempt a) -> std::optional<Found> {
+    if (opt.log)
+      for (const std::string& line : a.log) opt.log(line);
+    st.nodes += a.stats.nodes;
+    st.infeasibleNodes += a.stats.infeasibleNodes;
+    st.prunedNodes += a.stats.prunedNodes;
+    st.incumbents += a.stats.incumbents;
+    if (st.firstIncumbentSeconds < 0) st.firstIncumbentSeconds = a.stats.firstIncumbentSeconds;
     if (opt.log) {
       char line[200];
-      std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far%s", po.scale,
-                    r.stop.c_str(), r.best.valid ? "valid" : "no valid map", secondsSince(t0),
-                    static_cast<int>(st.nodes), cheap ? " (rounding only)" : "");
+      std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far%s", scaleOf(k),
+                    a.stop.c_str(), a.found ? "valid" : "no valid map", secondsSince(t0),
+                    static_cast<int>(st.nodes), a.cheap ? " (rounding only)" : "");
       opt.log(line);
     }
-    if (k == 0) st.rootBound = r.rootBound;
-    if (k == 0 && !r.best.valid) out.message = r.message;
-    if (!r.best.valid) return std::nullopt;
-    f.area = parametricArea(f.problem.cornerUV(r.best.x));
-    return f;
+    if (k == 0) {
+      st.integerVariables = a.integerVariables;
+      st.orientationRows = a.orientationRows;
+      st.rootBound = a.rootBound;
+      if (!a.found) out.message = a.message;
+    }
+    return std::move(a.found);
+  };
+  auto attempt = [&](int k, bool cheap) -> std::optional<Found> {
+    std::optional<Attempt> a;
+    if (k == 2 && ahead2.valid()) a = ahead2.get();
+    if (k == 1 && ahead1.valid()) a = ahead1.get();
+    if (k > 2) cancelAhead = true;  // the ladder never comes back to 1 or 2
+    if (a && a->complete && !cheap) return merge(k, std::move(*a));
+    return merge(k, run(k, cheap, nullptr));
   };
   auto overLimit = [&](int k) { return scaleOf(k) > opt.maxScale * (1 + 1e-9); };
   auto tooLarge = [&](int k) {
     return area * scaleOf(k) * scaleOf(k) > opt.maxQuads || overLimit(k);
   };
+  // Set before `worker` is destroyed (which waits for its thread): a result no longer needed
+  // stops its search early.
+  struct CancelOnExit {
+    std::atomic<bool>& flag;
+    ~CancelOnExit() { flag = true; }
+  } cancelOnExit{cancelAhead};
+  if (opt.parallelLadder && minus.numVertices() <= opt.parallelLadderMaxVertices && !tooLarge(2)) {
+    ahead2 = promise2.get_future();
+    ahead1 = promise1.get_future();
+    worker = std::async(std::launch::async, [&] {
+      bool second = false;
+      try {
+        Attempt a2 = run(2, false, &cancelAhead);
+        a2.complete = !cancelAhead;
+        const bool need1 = a2.found && a2.complete;
+        promise2.set_value(std::move(a2));
+        second = true;
+        std::optional<Attempt> a1;
+        if (need1) {
+          a1 = run(1, false, &cancelAhead);
+          a1->complete = !cancelAhead;
+        }
+        promise1.set_value(std::move(a1));
+      } catch (...) {  // the ladder rethrows it if it asks for that attempt
+        if (second) {
+          promise1.set_exception(std::current_exception());
+        } else {
+          promise2.set_exception(std::current_exception());
+          promise1.set_value(std::nullopt);
+        }
+      }
+    });
+  }
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {

@@ -60,6 +60,11 @@ struct MiqpOptions {
   double maxScale = std::numeric_limits<double>::infinity();
   double maxQuads = 3e6;  // the heuristic stops (no valid map) before a scale needing more quads //
                           // primal heuristic: s = 2^k, k <= this
+  // Run the ladder's scales 2 and 1.41 on a second thread while scale 1 searches (taken only
+  // when scale 1 has no valid map or a poor one), for M_- up to this many vertices: small
+  // problems, whose searches end on node counts, not on time, so the result is the same.
+  bool parallelLadder = true;
+  Index parallelLadderMaxVertices = 1000;
   std::function<void(const std::string&)>
       log;  // optional: one line per event of the search (rmiq -v)
   bool search =

@@ -417,3 +417,31 @@ TEST(Separators, TooManyClosePairsNameALargerScale) {
 }
 
 }  // namespace
+
+// The ladder's scales 2 and 1.41 run on a second thread while scale 1 searches: the result is
+// the sequential ladder's, to the bit, including where scale 1 has no valid map or a poor one.
+TEST(Miqp, ParallelLadderGivesTheSequentialResult) {
+  // (A time limit that no search reaches: searches without an incumbent stop at a fraction
+  // of it, and then on time, not on nodes.)
+  int climbed = 0;
+  for (const auto& [name, edgeRel] : std::vector<std::pair<const char*, double>>{
+           {"sphere", 0.2}, {"genus2", 0.4}, {"torus", 0.7}, {"genus3", 0.4}}) {
+    miqp::MiqpOptions par = fastOptions();
+    par.timeLimit = 1000;
+    miqp::MiqpOptions seq = par;
+    seq.parallelLadder = false;
+    const Solved a = solve(name, edgeRel, seq), b = solve(name, edgeRel, par);
+    const std::string label = std::string(name) + " edge-rel " + std::to_string(edgeRel);
+    ASSERT_EQ(a.igm.valid, b.igm.valid) << label;
+    if (!a.igm.valid) continue;
+    EXPECT_EQ(a.igm.stats.scaleSteps, b.igm.stats.scaleSteps) << label;
+    EXPECT_EQ(a.igm.stats.nodes, b.igm.stats.nodes) << label;
+    EXPECT_EQ(a.igm.stats.incumbents, b.igm.stats.incumbents) << label;
+    EXPECT_EQ(a.igm.objective, b.igm.objective) << label;
+    EXPECT_TRUE(a.igm.x == b.igm.x) << label;
+    climbed += a.igm.stats.scaleSteps > 0;
+    std::printf("[miqp] %s: scale 2^(%d/2), %d nodes\n", label.c_str(), a.igm.stats.scaleSteps,
+                static_cast<int>(a.igm.stats.nodes));
+  }
+  EXPECT_GT(climbed, 0) << "no case where the ladder climbs: the second thread went untested";
+}
