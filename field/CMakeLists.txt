@@ -6,7 +6,7 @@ if(RMIQ_HAVE_CHOLMOD)
 endif()
 rmiq_add_stage(field
   SOURCES features.cpp field_geometry.cpp cross_field.cpp singularities.cpp cut_graph.cpp
-          layout_check.cpp field_io.cpp
+          layout_check.cpp field_io.cpp smallest_eigenvector.cpp
   DEPS ${RMIQ_FIELD_DEPS})
 if(RMIQ_HAVE_CHOLMOD)
   target_compile_definitions(rmiq_field PRIVATE RMIQ_HAVE_CHOLMOD=1)

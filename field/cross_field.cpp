@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "field/field_geometry.h"
+#include "field/smallest_eigenvector.h"
 #include "mesh/error.h"
 
 #ifdef RMIQ_HAVE_CHOLMOD
@@ -281,20 +282,33 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
           }
         return den > 0 ? num / den : 0.0;
       };
-      double lambda = rayleigh(y);
-      for (int it = 0; it < options.maxInverseIterations; ++it) {
-        CVec rhs = sys.b;
-        for (Index k = 0; k < nFree; ++k)
-          if (sys.eigenFace[k]) rhs[k] = sys.mass[k] * y[k];
-        x = solver.solve(rhs);
-        normalize(x);
-        for (Index k = 0; k < nFree; ++k)
-          if (sys.eigenFace[k]) y[k] = x[k];
-        out.inverseIterations = it + 1;
-        const double next = rayleigh(y);
-        const bool done = std::abs(lambda - next) <= options.inverseIterationTol * std::abs(next);
-        lambda = next;
-        if (done) break;
+      bool allEigen = true;
+      for (char e : sys.eigenFace) allEigen = allEigen && e;
+      if (allEigen && options.lobpcg) {
+        // One unconstrained component (a closed surface without features): LOBPCG.
+        EigenvectorOptions eo;
+        eo.maxIterations = options.maxInverseIterations;
+        eo.tolerance = options.inverseIterationTol;
+        const Eigenvector ev = smallestEigenvector(
+            Afull, sys.mass.real(), [&](const CVec& r) { return CVec(solver.solve(r)); }, y, eo);
+        x = ev.z;
+        out.inverseIterations = ev.iterations;
+      } else {
+        double lambda = rayleigh(y);
+        for (int it = 0; it < options.maxInverseIterations; ++it) {
+          CVec rhs = sys.b;
+          for (Index k = 0; k < nFree; ++k)
+            if (sys.eigenFace[k]) rhs[k] = sys.mass[k] * y[k];
+          x = solver.solve(rhs);
+          normalize(x);
+          for (Index k = 0; k < nFree; ++k)
+            if (sys.eigenFace[k]) y[k] = x[k];
+          out.inverseIterations = it + 1;
+          const double next = rayleigh(y);
+          const bool done = std::abs(lambda - next) <= options.inverseIterationTol * std::abs(next);
+          lambda = next;
+          if (done) break;
+        }
       }
     }
     for (Index f = 0; f < nf; ++f) {

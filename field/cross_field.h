@@ -36,6 +36,9 @@ struct CrossFieldOptions {
   // cones), but rolling_stage's field (19 iterations, 48 cones instead of 50) folded on the
   // surface at edge-rel 0.01 until a 2x finer grid (42534 quads instead of 10172).
   double inverseIterationTol = 1e-5;
+  // A closed surface without constraints: LOBPCG (field/smallest_eigenvector.h) instead of
+  // inverse iteration, with the same limit and stopping rule (solves with A).
+  bool lobpcg = true;
   bool useCholmod = true;                 // CHOLMOD supernodal factorization when built with it
   solver::SplitCholeskyOptions cholesky;  // its two-way split on two threads for large meshes
 };
