@@ -248,14 +248,16 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
   trip.clear();
   trip.shrink_to_fit();
 
-  bool anyEigen = false;
-  for (char e : sys.eigenFace) anyEigen = anyEigen || e;
+  bool anyEigen = false, allEigen = true;
+  for (char e : sys.eigenFace) anyEigen = anyEigen || e, allEigen = allEigen && e;
+  const bool lobpcg = allEigen && options.lobpcg;
 
   auto run = [&](auto& solver) {
     if (!factorize(solver, sys.A))
       throw Error(ErrorCode::SolverFailure,
                   "cross field: factorization of the smoothness matrix failed");
-    CVec x = solver.solve(sys.b);
+    // (LOBPCG alone: one unconstrained component, b = 0)
+    CVec x = lobpcg ? CVec::Zero(nFree) : CVec(solver.solve(sys.b));
     if (anyEigen) {
       CVec y = CVec::Zero(nFree);
       for (Index k = 0; k < nFree; ++k)
@@ -282,9 +284,7 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
           }
         return den > 0 ? num / den : 0.0;
       };
-      bool allEigen = true;
-      for (char e : sys.eigenFace) allEigen = allEigen && e;
-      if (allEigen && options.lobpcg) {
+      if (lobpcg) {
         // One unconstrained component (a closed surface without features): LOBPCG.
         EigenvectorOptions eo;
         eo.maxIterations = options.maxInverseIterations;

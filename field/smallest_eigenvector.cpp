@@ -10,10 +10,9 @@ namespace {
 
 using Complex = std::complex<double>;
 
-Complex innerM(const CVecE& a, const Eigen::VectorXd& mass, const CVecE& b) {
-  Complex s = 0;
-  for (Eigen::Index k = 0; k < a.size(); ++k) s += std::conj(a[k]) * mass[k] * b[k];
-  return s;
+// a^H M b, M = diag(mass) (vectorized; no temporaries).
+Complex innerM(const CVecE& a, const Eigen::VectorXcd& massC, const CVecE& b) {
+  return a.dot(massC.cwiseProduct(b));
 }
 
 }  // namespace
@@ -22,24 +21,24 @@ Eigenvector smallestEigenvector(const Eigen::SparseMatrix<Complex>& A, const Eig
                                 const std::function<CVecE(const CVecE&)>& solve, const CVecE& start,
                                 const EigenvectorOptions& options) {
   Eigenvector out;
-  auto normM = [&](const CVecE& v) { return std::sqrt(std::max(0.0, innerM(v, mass, v).real())); };
+  const Eigen::VectorXcd massC = mass.cast<Complex>();
+  auto normM = [&](const CVecE& v) { return std::sqrt(std::max(0.0, innerM(v, massC, v).real())); };
   CVecE z = start / normM(start);
   CVecE Az = A * z;
   double lambda = z.dot(Az).real();  // z^H A z (Eigen's dot conjugates the first argument)
   CVecE p;                           // the previous direction (empty at first)
   for (int it = 0; it < options.maxIterations; ++it) {
-    const CVecE r = Az - lambda * (mass.cast<Complex>().cwiseProduct(z));
-    CVecE w = solve(r);
+    CVecE w = solve(Az - lambda * massC.cwiseProduct(z));
     out.iterations = it + 1;
     // An M-orthonormal basis of span{z, w, p} (Gram-Schmidt twice; a direction that is
     // numerically in the span of the others is dropped).
     std::vector<CVecE> basis{z}, Abasis{Az};
     for (CVecE* v : {&w, p.size() ? &p : nullptr}) {
       if (!v) continue;
-      CVecE u = *v;
+      CVecE& u = *v;
       const double before = normM(u);
       for (int pass = 0; pass < 2; ++pass)
-        for (const CVecE& b : basis) u -= innerM(b, mass, u) * b;
+        for (const CVecE& b : basis) u -= innerM(b, massC, u) * b;
       const double after = normM(u);
       if (!(after > 1e-10 * before) || !(after > 0)) continue;
       u /= after;
@@ -69,7 +68,7 @@ Eigenvector smallestEigenvector(const Eigen::SparseMatrix<Complex>& A, const Eig
     if (done) break;
   }
   // The phase inverse iteration converges to: the start vector's component along z.
-  const Complex proj = innerM(z, mass, start);
+  const Complex proj = innerM(z, massC, start);
   if (std::abs(proj) > 0) z *= proj / std::abs(proj);
   out.z = std::move(z);
   out.lambda = lambda;

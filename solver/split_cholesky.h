@@ -28,9 +28,11 @@ struct SplitCholeskyOptions {
   // in the last bits, and the remesher's coarse scale ladder is chaotic in them: with the
   // split from 30000 on (botijo, face, rolling_stage and Input_wheel split too), all 18 sweep
   // results of the first three changed, their quads by a geometric mean factor of 1.02, 1.37
-  // and 1.18 (face 0.2: 343 -> 1222). From 150000 on only igea-sized systems split, where it
-  // pays most (igea 268k unknowns: field 2.7 -> 2.2-2.6 s, relaxed 2.8 -> 2.2-2.4 s).
-  Index minSize = 150000;
+  // and 1.18 (face 0.2: 343 -> 1222), and Input_wheel (56k unknowns, whose searches stop on
+  // time) failed at three sizes on a loaded machine. From 70000 on botijo (82k), rolling_stage
+  // (100k) and igea (269k) split: botijo field 0.41 -> 0.3 s, relaxed -0.15 s; igea field
+  // 2.7 -> 2.2-2.6 s, relaxed 2.8 -> 2.2-2.4 s.
+  Index minSize = 70000;
   double maxSeparatorFraction = 0.02;  // a separator of more unknowns than this fraction: one
   Index maxSeparator = 2000;           // nor more than this many (its dense blocks: 3 k^2 scalars)
   bool split = true;                   // false: always one factorization
