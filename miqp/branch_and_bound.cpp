@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <future>
 #include <limits>
-#include <map>
 #include <optional>
 #include <tuple>
 
