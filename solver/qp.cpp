@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "solver/active_set.h"
 #include "solver/cholesky.h"
@@ -130,15 +131,15 @@ Eigen::MatrixXd inverseTransposeOfLower(const Eigen::MatrixXd& L) {
 }
 
 // The original variable of each column if T only selects variables (one entry 1 per column,
-// as after eliminating fixes x_k = v), else empty.
-std::vector<Index> selectedColumns(const SparseMatrix& T) {
+// as after eliminating fixes x_k = v), else nothing.
+std::optional<std::vector<Index>> selectedColumns(const SparseMatrix& T) {
   std::vector<Index> kept;
   kept.reserve(static_cast<size_t>(T.cols()));
   for (Index j = 0; j < T.cols(); ++j) {
     SparseMatrix::InnerIterator it(T, j);
-    if (!it || it.value() != 1.0) return {};
+    if (!it || it.value() != 1.0) return std::nullopt;
     kept.push_back(static_cast<Index>(it.row()));
-    if (++it) return {};
+    if (++it) return std::nullopt;
   }
   return kept;
 }
@@ -170,10 +171,9 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
   m.sub = eliminateEqualities(p.numVariables(), p.equalities, opt.pivotTolerance);
   if (!m.sub.consistent) return;
   const SparseMatrix Tt = m.sub.T.transpose();
-  const std::vector<Index> kept = selectedColumns(m.sub.T);
   // Fixed variables (branch-and-bound nodes): H is Q without their rows and columns.
-  m.H = kept.empty() && m.sub.T.cols() > 0 ? SparseMatrix((Tt * p.Q * m.sub.T).pruned())
-                                           : principalSubmatrix(p.Q, kept);
+  const std::optional<std::vector<Index>> kept = selectedColumns(m.sub.T);
+  m.H = kept ? principalSubmatrix(p.Q, *kept) : SparseMatrix((Tt * p.Q * m.sub.T).pruned());
   m.h = Tt * (p.c + p.Q * m.sub.x0);
   if (m.H.rows() == 0) {  // the equalities determine everything
     m.factored = true;
