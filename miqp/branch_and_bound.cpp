@@ -510,9 +510,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   };
   // The ladder's next steps after scale 1 are scale 2 and then 1.41 (when scale 1 has no valid
   // map or a poor one): on a small M_- the second core runs them while scale 1 searches. The
-  // attempts are deterministic (node budgets; their time limits are not reached on small
-  // problems), so the result is the one of the sequential ladder. Once the ladder moves past
-  // them, what is left of them is cancelled; a cancelled attempt is never used.
+  // attempts end on their node budgets on such small problems (searches that stop on time are
+  // machine-dependent either way), so the result is the sequential ladder's. Once the ladder moves
+  // past them, what is left of them is cancelled; a cancelled attempt is never used.
   std::atomic<bool> cancelAhead{false};
   std::promise<Attempt> promise2;
   std::promise<std::optional<Attempt>> promise1;  // nothing when scale 2 had no valid map

@@ -61,8 +61,10 @@ struct MiqpOptions {
   double maxQuads = 3e6;  // the heuristic stops (no valid map) before a scale needing more quads //
                           // primal heuristic: s = 2^k, k <= this
   // Run the ladder's scales 2 and 1.41 on a second thread while scale 1 searches (taken only
-  // when scale 1 has no valid map or a poor one), for M_- up to this many vertices: small
-  // problems, whose searches end on node counts, not on time, so the result is the same.
+  // when scale 1 has no valid map or a poor one), for M_- up to this many vertices. The result
+  // is the sequential ladder's wherever the searches end on node counts (the usual case on
+  // such small problems; byte-identical on 36 sweep runs); a search that stops on its time
+  // limit depends on the machine's speed either way, and slightly more with a second thread.
   bool parallelLadder = true;
   Index parallelLadderMaxVertices = 1000;
   std::function<void(const std::string&)>
