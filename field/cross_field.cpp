@@ -125,8 +125,13 @@ struct System {
 
 CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
                              const FeatureGraph& features, const CrossFieldOptions& options) {
+  return computeCrossField(mesh, conn, computeFieldGeometry(mesh, conn), features, options);
+}
+
+CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
+                             const FieldGeometry& geo, const FeatureGraph& features,
+                             const CrossFieldOptions& options) {
   const Index nf = mesh.numFaces();
-  const FieldGeometry geo = computeFieldGeometry(mesh, conn);
   CrossField out;
   out.angle.assign(nf, 0.0);
   out.constrained.assign(nf, 0);

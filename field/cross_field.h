@@ -57,6 +57,9 @@ struct CrossField {
 
 CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
                              const FeatureGraph& features, const CrossFieldOptions& options = {});
+CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
+                             const FieldGeometry& geo, const FeatureGraph& features,
+                             const CrossFieldOptions& options = {});
 
 // A user-supplied field (the paper's method takes the field as input): one 3D direction per
 // face, projected into the face plane. Throws Error(Mismatch) if the count differs from the

@@ -59,8 +59,13 @@ FeatureVertexKind classify(const Connectivity& conn, const FieldGeometry& geo,
 FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn,
                             const FeatureOptions& options,
                             const std::vector<std::array<Index, 2>>& userEdges) {
+  return detectFeatures(mesh, conn, computeFieldGeometry(mesh, conn), options, userEdges);
+}
+
+FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const FieldGeometry& geo,
+                            const FeatureOptions& options,
+                            const std::vector<std::array<Index, 2>>& userEdges) {
   const Index ne = conn.numEdges(), nv = mesh.numVertices();
-  const FieldGeometry geo = computeFieldGeometry(mesh, conn);
   FeatureGraph g;
   g.isFeatureEdge.assign(ne, 0);
   const double sharp = options.featureAngleDeg * kPi / 180.0;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "field/field_geometry.h"
 #include "mesh/connectivity.h"
 #include "mesh/meshes.h"
 
@@ -54,6 +55,11 @@ struct FeatureGraph {
 // options.featureAngleDeg, plus `userEdges` given as vertex pairs of `mesh` (an unknown pair
 // throws Error(Mismatch) naming it).
 FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn,
+                            const FeatureOptions& options = {},
+                            const std::vector<std::array<Index, 2>>& userEdges = {});
+// The same with the mesh's field geometry computed once by the caller (it is needed by every
+// field stage: computeCrossField, computeMatchingsAndCones take it too).
+FeatureGraph detectFeatures(const TriMesh& mesh, const Connectivity& conn, const FieldGeometry& geo,
                             const FeatureOptions& options = {},
                             const std::vector<std::array<Index, 2>>& userEdges = {});
 

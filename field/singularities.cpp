@@ -287,9 +287,16 @@ std::string quarterFraction(int q) {
 Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
                                        const FeatureGraph& features, const CrossField& field,
                                        const SingularityOptions& options) {
+  return computeMatchingsAndCones(mesh, conn, computeFieldGeometry(mesh, conn), features, field,
+                                  options);
+}
+
+Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
+                                       const FieldGeometry& geo, const FeatureGraph& features,
+                                       const CrossField& field,
+                                       const SingularityOptions& options) {
   const Index nf = mesh.numFaces(), nv = mesh.numVertices(), nh = 3 * nf;
   RMIQ_ASSERT(static_cast<Index>(field.angle.size()) == nf);
-  const FieldGeometry geo = computeFieldGeometry(mesh, conn);
   Singularities s;
   s.matching.assign(nh, -1);
   s.angle = field.angle;

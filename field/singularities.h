@@ -104,6 +104,10 @@ struct Singularities {
 Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
                                        const FeatureGraph& features, const CrossField& field,
                                        const SingularityOptions& options = {});
+Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
+                                       const FieldGeometry& geo, const FeatureGraph& features,
+                                       const CrossField& field,
+                                       const SingularityOptions& options = {});
 
 // "1/4", "-1/2", "3/4", "-1", "5/4" for q quarters.
 std::string quarterFraction(int q);

@@ -1,38 +1,44 @@
 // SPDX-License-Identifier: MIT
-#include "mesh/union_find.h"
 #include "mesh/topology.h"
+#include "mesh/union_find.h"
 
 #include <algorithm>
 #include <numeric>
 #include <queue>
 
 namespace rmiq {
-namespace {
-
-
-}  // namespace
 
 EdgeTable buildEdgeTable(const std::vector<Index>& from, const std::vector<Index>& to) {
+  // Counting sort by the smaller endpoint, then each (short) bucket by the larger one: the
+  // order of sorting the pairs (min, max, h), without a global sort of 64-bit keys.
   const Index nh = static_cast<Index>(from.size());
-  std::vector<std::pair<std::uint64_t, Index>> keys;
-  keys.reserve(nh);
-  for (Index h = 0; h < nh; ++h) {
-    if (from[h] == to[h]) continue;
-    auto a = static_cast<std::uint64_t>(std::min(from[h], to[h]));
-    auto b = static_cast<std::uint64_t>(std::max(from[h], to[h]));
-    keys.emplace_back((a << 32) | b, h);
+  Index nv = 0;
+  for (Index h = 0; h < nh; ++h) nv = std::max({nv, from[h] + 1, to[h] + 1});
+  std::vector<Index> bucketStart(nv + 1, 0);
+  for (Index h = 0; h < nh; ++h)
+    if (from[h] != to[h]) ++bucketStart[std::min(from[h], to[h]) + 1];
+  std::partial_sum(bucketStart.begin(), bucketStart.end(), bucketStart.begin());
+  std::vector<std::pair<Index, Index>> entries(bucketStart[nv]);  // (larger endpoint, h)
+  {
+    std::vector<Index> fill(bucketStart.begin(), bucketStart.end() - 1);
+    for (Index h = 0; h < nh; ++h)
+      if (from[h] != to[h])
+        entries[fill[std::min(from[h], to[h])]++] = {std::max(from[h], to[h]), h};
   }
-  std::sort(keys.begin(), keys.end());
+  for (Index a = 0; a < nv; ++a)
+    std::sort(entries.begin() + bucketStart[a], entries.begin() + bucketStart[a + 1]);
+
   EdgeTable t;
   t.edgeOf.assign(nh, kInvalid);
-  t.halfedges.reserve(keys.size());
-  t.edgeStart.reserve(keys.size() / 2 + 2);
-  for (size_t i = 0; i < keys.size(); ++i) {
-    if (i == 0 || keys[i].first != keys[i - 1].first)
-      t.edgeStart.push_back(static_cast<Index>(t.halfedges.size()));
-    t.edgeOf[keys[i].second] = static_cast<Index>(t.edgeStart.size()) - 1;
-    t.halfedges.push_back(keys[i].second);
-  }
+  t.halfedges.reserve(entries.size());
+  t.edgeStart.reserve(entries.size() / 2 + 2);
+  for (Index a = 0; a < nv; ++a)
+    for (Index i = bucketStart[a]; i < bucketStart[a + 1]; ++i) {
+      if (i == bucketStart[a] || entries[i].first != entries[i - 1].first)
+        t.edgeStart.push_back(static_cast<Index>(t.halfedges.size()));
+      t.edgeOf[entries[i].second] = static_cast<Index>(t.edgeStart.size()) - 1;
+      t.halfedges.push_back(entries[i].second);
+    }
   t.edgeStart.push_back(static_cast<Index>(t.halfedges.size()));
   return t;
 }
@@ -56,7 +62,8 @@ TopologyStats analyzeTopology(const PolyMesh& mesh, EdgeTable* edges) {
       faceOf[b + i] = f;
       referenced[from[b + i]] = 1;
       if (from[b + i] == to[b + i]) ++s.selfLoopHalfedges;
-      for (Index j = 0; j < i && !repeated; ++j) repeated = mesh.corners[b + j] == mesh.corners[b + i];
+      for (Index j = 0; j < i && !repeated; ++j)
+        repeated = mesh.corners[b + j] == mesh.corners[b + i];
     }
     if (repeated) ++s.repeatedVertexFaces;
   }
@@ -74,7 +81,16 @@ TopologyStats analyzeTopology(const PolyMesh& mesh, EdgeTable* edges) {
   };
   UnionFind fans(nh);
   UnionFind vertexSets(nv);
-  std::vector<std::vector<std::pair<Index, char>>> faceAdj(nf);  // (neighbour, same direction)
+  // Face adjacency across interior edges, (neighbour, same direction), as CSR.
+  std::vector<Index> adjStart(nf + 1, 0);
+  for (Index e = 0; e < s.edges; ++e)
+    if (et.multiplicity(e) == 2) {
+      ++adjStart[faceOf[et.halfedges[et.edgeStart[e]]] + 1];
+      ++adjStart[faceOf[et.halfedges[et.edgeStart[e] + 1]] + 1];
+    }
+  std::partial_sum(adjStart.begin(), adjStart.end(), adjStart.begin());
+  std::vector<std::pair<Index, char>> faceAdj(adjStart[nf]);
+  std::vector<Index> adjFill(adjStart.begin(), adjStart.end() - 1);
   for (Index e = 0; e < s.edges; ++e) {
     const Index k = et.multiplicity(e);
     const Index h0 = et.halfedges[et.edgeStart[e]];
@@ -93,8 +109,8 @@ TopologyStats analyzeTopology(const PolyMesh& mesh, EdgeTable* edges) {
         fans.unite(h0, nextCorner(h1));
         fans.unite(nextCorner(h0), h1);
       }
-      faceAdj[faceOf[h0]].emplace_back(faceOf[h1], same);
-      faceAdj[faceOf[h1]].emplace_back(faceOf[h0], same);
+      faceAdj[adjFill[faceOf[h0]]++] = {faceOf[h1], same};
+      faceAdj[adjFill[faceOf[h1]]++] = {faceOf[h0], same};
     } else {
       ++s.nonManifoldEdges;
       if (s.nonManifoldEdgeSamples.size() < 16) {
@@ -109,8 +125,10 @@ TopologyStats analyzeTopology(const PolyMesh& mesh, EdgeTable* edges) {
   std::vector<char> multiFan(nv, 0);
   for (Index h = 0; h < nh; ++h) {
     const Index v = from[h], r = fans.find(h);
-    if (fanOfVertex[v] == kInvalid) fanOfVertex[v] = r;
-    else if (fanOfVertex[v] != r) multiFan[v] = 1;
+    if (fanOfVertex[v] == kInvalid)
+      fanOfVertex[v] = r;
+    else if (fanOfVertex[v] != r)
+      multiFan[v] = 1;
   }
   for (Index v = 0; v < nv; ++v)
     if (multiFan[v]) {
@@ -163,7 +181,8 @@ TopologyStats analyzeTopology(const PolyMesh& mesh, EdgeTable* edges) {
     while (!q.empty() && s.orientable) {
       const Index f = q.front();
       q.pop();
-      for (auto [g, same] : faceAdj[f]) {
+      for (Index a = adjStart[f]; a < adjStart[f + 1]; ++a) {
+        const auto [g, same] = faceAdj[a];
         const signed char want = static_cast<signed char>(colour[f] ^ same);
         if (colour[g] == -1) {
           colour[g] = want;

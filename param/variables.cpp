@@ -59,7 +59,7 @@ ParamVariables buildVariables(const TriMesh& mesh, const Connectivity& conn, con
   for (Index a = 0; a < pv.numArcs; ++a) markInteger(pv.tu(a), 2), markInteger(pv.tv(a), 2);
 
   // Features: the field is aligned with every feature edge; the edge keeps u or v constant.
-  if (options.featuresOnIsoLines) {
+  if (options.featuresOnIsoLines && !features.edges.empty()) {
     const field::FieldGeometry geo = field::computeFieldGeometry(mesh, conn);
     // Per face side of a feature edge: which coordinate the edge keeps constant, and how far
     // the edge is from that chart axis. Two feature edges of one face on the same constant

@@ -80,7 +80,8 @@ double meanEdgeLength(const PolyMesh& q) {
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
-RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt,
+RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
+                        const field::FieldGeometry& geo, const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
   RemeshStats& st = out.stats;
@@ -92,20 +93,20 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const Rem
 
   // ---- stages 1-2: features, cross field, cones, cut graph ----
   const field::FeatureGraph features = timer.run("features", [&] {
-    return field::detectFeatures(mesh, conn, opt.features, opt.userFeatureEdges);
+    return field::detectFeatures(mesh, conn, geo, opt.features, opt.userFeatureEdges);
   });
   const double maxScale =
       std::min(opt.miqp.maxScale,
                features.sharpEdges > 0 ? sharpScaleLimit : std::numeric_limits<double>::infinity());
   auto aboveLimit = [&](double scale) { return scale > maxScale * (1 + 1e-9); };
   field::CrossField cross = timer.run("field", [&] {
-    return opt.userField.empty() ? field::computeCrossField(mesh, conn, features, opt.field)
+    return opt.userField.empty() ? field::computeCrossField(mesh, conn, geo, features, opt.field)
                                  : field::crossFieldFromDirections(mesh, opt.userField);
   });
   const field::Singularities sing = timer.run("cones", [&] {
     field::SingularityOptions so = opt.singularities;
     if (!opt.userField.empty()) so.dipoleEdges = 0;  // a given field's cones are the input
-    return field::computeMatchingsAndCones(mesh, conn, features, cross, so);
+    return field::computeMatchingsAndCones(mesh, conn, geo, features, cross, so);
   });
   cross.angle = sing.angle;  // re-smoothed around split cones: the field of the matchings
   st.splitCones = sing.splitCones, st.coneQuarterMoves = sing.quarterMoves;
@@ -337,16 +338,18 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, const Rem
 // Whether the detected sharp edges are in pieces too short to be creases
 // (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
 // polylines are meant, not noise.
-bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
+bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn,
+                      const field::FieldGeometry& geo, const RemeshOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const field::FeatureGraph kept = field::detectFeatures(mesh, conn, opt.features);
+  const field::FeatureGraph kept = field::detectFeatures(mesh, conn, geo, opt.features);
   bool noise = false;
   if (kept.sharpEdges > 0) {  // (otherwise the runs with and without them are the same)
     // Measured on all of them: the short pieces the detection drops are the noise's signature.
     field::FeatureOptions every = opt.features;
     every.minSharpComponentEdges = 1;
-    const field::FeatureGraph g =
-        opt.features.minSharpComponentEdges <= 1 ? kept : field::detectFeatures(mesh, conn, every);
+    const field::FeatureGraph g = opt.features.minSharpComponentEdges <= 1
+                                      ? kept
+                                      : field::detectFeatures(mesh, conn, geo, every);
     const double pieces = field::sharpFragmentation(g);
     noise = pieces > opt.noisySharpFragmentation;
     char text[200];
@@ -372,18 +375,24 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
-  const Connectivity conn(mesh);  // of the input, for every run
+  // Of the input, for every run: its halfedges and the face frames of the field stages.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Connectivity conn(mesh);
+  const field::FieldGeometry geo = field::computeFieldGeometry(mesh, conn);
+  if (opt.onStage)
+    opt.onStage("geometry",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   std::string first;
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
-  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt);
+  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, geo, opt);
   const double sharpLimit = mayDropSharpEdges(opt)
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, conn, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, geo, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -415,7 +424,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, conn, o);
+    r = remeshOnce(mesh, conn, geo, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -433,7 +442,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, conn, with);
+      k = remeshOnce(mesh, conn, geo, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),

@@ -2,6 +2,10 @@
 // Built-in meshes: clean manifolds with the topology they promise, outward oriented.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <tuple>
+
 #include "mesh/connectivity.h"
 #include "mesh/examples.h"
 #include "mesh/io.h"
@@ -63,7 +67,8 @@ TEST(Examples, GenusK) {
 }
 
 TEST(Examples, RandomSphereIsThePapersAndSeeded) {
-  const TriMesh a = examples::randomSphere(7), b = examples::randomSphere(7), c = examples::randomSphere(8);
+  const TriMesh a = examples::randomSphere(7), b = examples::randomSphere(7),
+                c = examples::randomSphere(8);
   EXPECT_EQ(a.numVertices(), 254);  // paper Fig. 7
   EXPECT_EQ(a.positions, b.positions);
   EXPECT_NE(a.positions, c.positions);
@@ -93,4 +98,35 @@ TEST(Examples, SplitIntoQuadsKeepsTopology) {
   EXPECT_EQ(t.eulerCharacteristic, 0);
   EXPECT_TRUE(t.manifold());
   EXPECT_EQ(t.inconsistentEdges, 0);
+}
+
+// The edge table groups halfedges by their unordered endpoint pair, edges in the order of
+// (smaller, larger) endpoint, each group by halfedge index, self-loops left out: checked
+// against a plain sort on a random halfedge soup with repeated and non-manifold pairs.
+TEST(Examples, EdgeTableGroupsHalfedgesInPairOrder) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<Index> vertex(0, 40);
+  std::vector<Index> from(3000), to(3000);
+  for (size_t h = 0; h < from.size(); ++h) from[h] = vertex(rng), to[h] = vertex(rng);
+  const EdgeTable t = buildEdgeTable(from, to);
+
+  std::vector<std::tuple<Index, Index, Index>> sorted;
+  for (Index h = 0; h < Index(from.size()); ++h)
+    if (from[h] != to[h])
+      sorted.emplace_back(std::min(from[h], to[h]), std::max(from[h], to[h]), h);
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_EQ(t.halfedges.size(), sorted.size());
+  Index edges = 0;
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    const auto [a, b, h] = sorted[i];
+    EXPECT_EQ(t.halfedges[i], h);
+    if (i > 0 && (std::get<0>(sorted[i - 1]) != a || std::get<1>(sorted[i - 1]) != b)) ++edges;
+    EXPECT_EQ(t.edgeOf[h], edges);
+    EXPECT_TRUE(t.edgeStart[edges] <= Index(i) && Index(i) < t.edgeStart[edges + 1]);
+  }
+  EXPECT_EQ(t.numEdges(), edges + 1);
+  for (Index h = 0; h < Index(from.size()); ++h)
+    if (from[h] == to[h]) {
+      EXPECT_EQ(t.edgeOf[h], kInvalid);
+    }
 }
