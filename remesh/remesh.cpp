@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <limits>
+#include <memory>
 
 #include "field/singularities.h"
 #include "mesh/connectivity.h"
@@ -75,13 +77,33 @@ double meanEdgeLength(const PolyMesh& q) {
   return count ? sum / count : 0;
 }
 
+// The surface of untangling and verification (the input, or the inspection surface) as stage 9
+// queries it, built on a second thread while the first stages run (they leave a core idle
+// for most of that time); every attempt of every run uses the one copy.
+class LazyReference {
+ public:
+  explicit LazyReference(const TriMesh& surface)
+      : pending_(std::async(std::launch::async, [&surface] {
+          return std::make_unique<verify::ReferenceSurface>(surface);
+        })) {}
+  const verify::ReferenceSurface& get() {
+    if (!ready_) ready_ = pending_.get();
+    return *ready_;
+  }
+
+ private:
+  std::future<std::unique_ptr<verify::ReferenceSurface>> pending_;
+  std::unique_ptr<verify::ReferenceSurface> ready_;
+};
+
 }  // namespace
 
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
 RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
-                        const field::FieldGeometry& geo, const RemeshOptions& opt,
+                        const field::FieldGeometry& geo, LazyReference& reference,
+                        const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
   RemeshStats& st = out.stats;
@@ -118,7 +140,8 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
                  std::to_string(sing.smoothedFaces) + " faces re-smoothed");
   const field::ChartLayout layout =
       timer.run("cut", [&] { return field::buildCutGraph(mesh, conn, features, sing, opt.cut); });
-  const std::vector<std::string> problems = field::checkChartLayout(mesh, conn, sing, layout);
+  const std::vector<std::string> problems =
+      timer.run("check-cut", [&] { return field::checkChartLayout(mesh, conn, sing, layout); });
   if (!problems.empty())
     throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
   st.cones = static_cast<Index>(sing.cones.size());
@@ -291,12 +314,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
 
     if (opt.inspectionSurface && opt.inspectionSmoothing > 0)
       timer.run("smooth", [&] {
-        smoothOnSurface(out.quads, surface, opt.inspectionSmoothing);
+        smoothOnSurface(out.quads, reference.get(), opt.inspectionSmoothing);
         return 0;
       });
     if (opt.untangle) {
       const UntangleResult u =
-          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, surface); });
+          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, reference.get()); });
       st.foldedBeforeUntangling = u.foldedBefore;
       if (opt.miqp.log && u.foldedBefore)
         opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) +
@@ -308,8 +331,8 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
-    out.quadCheck =
-        timer.run("check-quads", [&] { return verify::checkQuadMesh(out.quads, &surface, qo); });
+    out.quadCheck = timer.run(
+        "check-quads", [&] { return verify::checkQuadMesh(out.quads, reference.get(), qo); });
     st.achievedEdgeLength = meanEdgeLength(out.quads);
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();
@@ -375,6 +398,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
+  LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
   // Of the input, for every run: its halfedges and the face frames of the field stages.
   const auto t0 = std::chrono::steady_clock::now();
   const Connectivity conn(mesh);
@@ -392,7 +416,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, conn, geo, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, geo, reference, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -424,7 +448,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, conn, geo, o);
+    r = remeshOnce(mesh, conn, geo, reference, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -442,7 +466,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, conn, geo, with);
+      k = remeshOnce(mesh, conn, geo, reference, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),

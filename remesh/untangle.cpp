@@ -5,23 +5,14 @@
 #include <cmath>
 #include <limits>
 
-#include "verify/bvh.h"
 #include "verify/quad_check.h"
 
 namespace rmiq::remesh {
 namespace {
 
 struct Surface {
-  explicit Surface(const TriMesh& m)
-      : bvh(triangles(m)), diagonal(boundingBoxDiagonal(m.positions)) {}
-  static std::vector<verify::Triangle3> triangles(const TriMesh& m) {
-    std::vector<verify::Triangle3> t;
-    t.reserve(m.faces.size());
-    for (const auto& f : m.faces)
-      t.push_back({m.positions[f[0]], m.positions[f[1]], m.positions[f[2]]});
-    return t;
-  }
-  verify::TriangleBvh bvh;
+  explicit Surface(const verify::ReferenceSurface& r) : bvh(r.bvh), diagonal(r.diagonal) {}
+  const verify::TriangleBvh& bvh;
   double diagonal;
   double minArea4 = 4e-10 * diagonal * diagonal;  // 4 x the smallest quad area kept
   Vec3 project(const Vec3& p) const { return bvh.closest(p).point; }
@@ -102,6 +93,11 @@ Vec3 vectorArea(const PolyMesh& q, Index f) {
 }  // namespace
 
 UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
+                                   const UntangleOptions& opt) {
+  return untangleFoldedQuads(q, verify::ReferenceSurface(surface), opt);
+}
+
+UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& surface,
                                    const UntangleOptions& opt) {
   UntangleResult res;
   const Surface s(surface);
@@ -221,7 +217,8 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const TriMesh& surface,
   return res;
 }
 
-void smoothOnSurface(PolyMesh& q, const TriMesh& surface, int passes, double lambda) {
+void smoothOnSurface(PolyMesh& q, const verify::ReferenceSurface& surface, int passes,
+                     double lambda) {
   if (passes <= 0) return;
   const Surface s(surface);
   const VertexRings vr(q);

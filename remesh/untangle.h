@@ -13,6 +13,7 @@
 // does not change; stage 9 verifies the result as before.
 #pragma once
 #include "mesh/meshes.h"
+#include "verify/reference_surface.h"
 
 namespace rmiq::remesh {
 
@@ -35,11 +36,14 @@ struct UntangleResult {
 
 UntangleResult untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,
                                    const UntangleOptions& options = {});
+UntangleResult untangleFoldedQuads(PolyMesh& quads, const verify::ReferenceSurface& surface,
+                                   const UntangleOptions& options = {});
 
 // `passes` Jacobi passes of Laplacian smoothing on the surface: every interior vertex moves
 // by `lambda` towards the average of its edge neighbours and is projected back onto the
 // surface (closest point); boundary vertices stay. For quads placed on an inspection surface
 // (paper Fig. 7: "mapped back onto the sphere and smoothed"), not for the quads on the input.
-void smoothOnSurface(PolyMesh& quads, const TriMesh& surface, int passes, double lambda = 0.5);
+void smoothOnSurface(PolyMesh& quads, const verify::ReferenceSurface& surface, int passes,
+                     double lambda = 0.5);
 
 }  // namespace rmiq::remesh

@@ -27,6 +27,7 @@ class TriangleBvh {
   explicit TriangleBvh(std::vector<Triangle3> triangles);
   Index size() const { return static_cast<Index>(triangles_.size()); }
   const Triangle3& triangle(Index i) const { return triangles_[i]; }
+  const std::vector<Triangle3>& triangles() const { return triangles_; }  // in the given order
   ClosestHit closest(const Vec3& p) const;
   // Every triangle whose distance to p is at most sqrt(maxDistanceSquared).
   void within(const Vec3& p, double maxDistanceSquared, std::vector<Index>& out) const;

@@ -148,8 +148,10 @@ bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, 
   return area.dot(normal) < 0;
 }
 
-QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
-                              const QuadCheckOptions& options) {
+namespace {
+
+QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* reference,
+                             const QuadCheckOptions& options) {
   QuadCheckReport r;
   r.vertices = q.numVertices();
   r.faces = q.numFaces();
@@ -247,7 +249,7 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
 
   if (reference) {
     r.hasReference = true;
-    const TopologyStats rt = analyzeTopology(toPolyMesh(*reference));
+    const TopologyStats& rt = reference->topology;
     r.refEulerCharacteristic = rt.eulerCharacteristic;
     r.refGenus = rt.genus;
     r.refBoundaryLoops = rt.boundaryLoops;
@@ -258,13 +260,9 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
     if (t.components != rt.components) r.topologyMismatch.push_back("components");
     r.topologyMatches = r.topologyMismatch.empty();
 
-    std::vector<Triangle3> refTris;
-    refTris.reserve(reference->faces.size());
-    for (const auto& f : reference->faces)
-      refTris.push_back(
-          {reference->positions[f[0]], reference->positions[f[1]], reference->positions[f[2]]});
-    const TriangleBvh refBvh(refTris);
-    const double refDiag = boundingBoxDiagonal(reference->positions);
+    const TriangleBvh& refBvh = reference->bvh;
+    const double refDiag = reference->diagonal;
+    const std::vector<Triangle3>& refTris = refBvh.triangles();
 
     // Flipped quads: vector area against the reference (pseudo-)normal at the closest point.
     std::vector<char> flipped(q.numFaces(), 0);
@@ -308,6 +306,20 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
   }
   r.valid = r.reasons.empty();
   return r;
+}
+
+}  // namespace
+
+QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
+                              const QuadCheckOptions& options) {
+  if (!reference) return checkAgainst(q, nullptr, options);
+  const ReferenceSurface surface(*reference);
+  return checkAgainst(q, &surface, options);
+}
+
+QuadCheckReport checkQuadMesh(const PolyMesh& q, const ReferenceSurface& reference,
+                              const QuadCheckOptions& options) {
+  return checkAgainst(q, &reference, options);
 }
 
 }  // namespace rmiq::verify

@@ -11,6 +11,7 @@
 #include "mesh/meshes.h"
 #include "mesh/topology.h"
 #include "verify/bvh.h"
+#include "verify/reference_surface.h"
 
 namespace rmiq::verify {
 
@@ -55,9 +56,13 @@ double quadScaledJacobian(const PolyMesh& quads, Index f);
 
 // Quad f turned against the surface: its vector area against the (pseudo-)normal of the
 // surface at the point closest to its centroid. `diagonal`: of the surface's bounding box (ties).
-bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface, double diagonal);
+bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface,
+                        double diagonal);
 
 QuadCheckReport checkQuadMesh(const PolyMesh& quads, const TriMesh* reference,
+                              const QuadCheckOptions& options = {});
+// The same against a reference built once (several quad meshes against one surface).
+QuadCheckReport checkQuadMesh(const PolyMesh& quads, const ReferenceSurface& reference,
                               const QuadCheckOptions& options = {});
 
 }  // namespace rmiq::verify
