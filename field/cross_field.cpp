@@ -261,8 +261,10 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
     if (!factorize(solver, sys.A))
       throw Error(ErrorCode::SolverFailure,
                   "cross field: factorization of the smoothness matrix failed");
-    // (LOBPCG alone: one unconstrained component, b = 0)
-    CVec x = lobpcg ? CVec::Zero(nFree) : CVec(solver.solve(sys.b));
+    // Without constraints (b = 0) the iterations below overwrite x: no solve for it (LOBPCG
+    // runs only then).
+    const bool overwritten = anyEigen && options.maxInverseIterations > 0 && sys.b.isZero(0);
+    CVec x = lobpcg || overwritten ? CVec::Zero(nFree) : CVec(solver.solve(sys.b));
     if (anyEigen) {
       CVec y = CVec::Zero(nFree);
       for (Index k = 0; k < nFree; ++k)

@@ -140,10 +140,16 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
                  std::to_string(sing.smoothedFaces) + " faces re-smoothed");
   const field::ChartLayout layout =
       timer.run("cut", [&] { return field::buildCutGraph(mesh, conn, features, sing, opt.cut); });
-  const std::vector<std::string> problems =
-      timer.run("check-cut", [&] { return field::checkChartLayout(mesh, conn, sing, layout); });
-  if (!problems.empty())
-    throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
+  // The layout's self-check runs beside the relaxed stage (whose first part is serial); its
+  // verdict is read before the relaxed map is used, and before any error of that stage.
+  std::future<std::vector<std::string>> layoutCheck = std::async(
+      std::launch::async, [&] { return field::checkChartLayout(mesh, conn, sing, layout); });
+  auto requireConsistentLayout = [&] {
+    const std::vector<std::string> problems =
+        timer.run("check-cut", [&] { return layoutCheck.get(); });
+    if (!problems.empty())
+      throw Error(ErrorCode::Internal, "chart layout inconsistent: " + problems.front());
+  };
   st.cones = static_cast<Index>(sing.cones.size());
   st.featureVertices = static_cast<Index>(sing.featureVertices.size());
   st.featureEdges = static_cast<Index>(features.edges.size());
@@ -164,8 +170,14 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
   const bool noiseStops = skipsNoisySharpEdges(opt);
   ro.stopWhenSharpLinesReleased = noiseStops;
   const param::RelaxedMap relaxed = timer.run("relaxed", [&] {
-    return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro);
+    try {
+      return param::computeRelaxedMap(mesh, conn, features, cross, sing, layout, ro);
+    } catch (...) {
+      requireConsistentLayout();
+      throw;
+    }
   });
+  requireConsistentLayout();
   if (relaxed.problem.sharpLinesReleased && noiseStops) throw NoisySharpEdges();
   if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
     throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") +
