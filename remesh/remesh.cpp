@@ -78,20 +78,25 @@ double meanEdgeLength(const PolyMesh& q) {
 }
 
 // The surface of untangling and verification (the input, or the inspection surface) as stage 9
-// queries it, built on a second thread while the first stages run (they leave a core idle
-// for most of that time); every attempt of every run uses the one copy.
+// queries it, built on a second thread from start() on (after the relaxed stage: the memory
+// that stage freed is reused, so the peak stays; started at the beginning, beside the field,
+// it raised igea's peak from 515 to 627 MB) and used by every attempt of every run.
 class LazyReference {
  public:
-  explicit LazyReference(const TriMesh& surface)
-      : pending_(std::async(std::launch::async, [&surface] {
-          return std::make_unique<verify::ReferenceSurface>(surface);
-        })) {}
+  explicit LazyReference(const TriMesh& surface) : surface_(surface) {}
+  void start() {
+    if (pending_.valid() || ready_) return;
+    pending_ = std::async(std::launch::async,
+                          [this] { return std::make_unique<verify::ReferenceSurface>(surface_); });
+  }
   const verify::ReferenceSurface& get() {
+    start();
     if (!ready_) ready_ = pending_.get();
     return *ready_;
   }
 
  private:
+  const TriMesh& surface_;
   std::future<std::unique_ptr<verify::ReferenceSurface>> pending_;
   std::unique_ptr<verify::ReferenceSurface> ready_;
 };
@@ -101,8 +106,7 @@ class LazyReference {
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
-RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
-                        const field::FieldGeometry& geo, LazyReference& reference,
+RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyReference& reference,
                         const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
@@ -114,6 +118,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
   st.inputVertices = mesh.numVertices(), st.inputFaces = mesh.numFaces();
 
   // ---- stages 1-2: features, cross field, cones, cut graph ----
+  // The face frames of these three stages, computed once and freed before the relaxed stage
+  // (igea: 40 MB).
+  auto geometry = timer.run("geometry", [&] {
+    return std::make_unique<field::FieldGeometry>(field::computeFieldGeometry(mesh, conn));
+  });
+  const field::FieldGeometry& geo = *geometry;
   const field::FeatureGraph features = timer.run("features", [&] {
     return field::detectFeatures(mesh, conn, geo, opt.features, opt.userFeatureEdges);
   });
@@ -131,6 +141,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
     return field::computeMatchingsAndCones(mesh, conn, geo, features, cross, so);
   });
   cross.angle = sing.angle;  // re-smoothed around split cones: the field of the matchings
+  geometry.reset();
   st.splitCones = sing.splitCones, st.coneQuarterMoves = sing.quarterMoves;
   st.cancelledDipoles = sing.cancelledDipoles;
   if (opt.miqp.log && sing.splitCones)
@@ -178,6 +189,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
     }
   });
   requireConsistentLayout();
+  reference.start();  // beside decimation and the search
   if (relaxed.problem.sharpLinesReleased && noiseStops) throw NoisySharpEdges();
   if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
     throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") +
@@ -373,9 +385,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn,
 // Whether the detected sharp edges are in pieces too short to be creases
 // (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
 // polylines are meant, not noise.
-bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn,
-                      const field::FieldGeometry& geo, const RemeshOptions& opt) {
+bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  const field::FieldGeometry geo = field::computeFieldGeometry(mesh, conn);  // for both
   const field::FeatureGraph kept = field::detectFeatures(mesh, conn, geo, opt.features);
   bool noise = false;
   if (kept.sharpEdges > 0) {  // (otherwise the runs with and without them are the same)
@@ -411,24 +423,18 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
   LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
-  // Of the input, for every run: its halfedges and the face frames of the field stages.
-  const auto t0 = std::chrono::steady_clock::now();
-  const Connectivity conn(mesh);
-  const field::FieldGeometry geo = field::computeFieldGeometry(mesh, conn);
-  if (opt.onStage)
-    opt.onStage("geometry",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const Connectivity conn(mesh);  // of the input, for every run
   std::string first;
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
-  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, geo, opt);
+  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt);
   const double sharpLimit = mayDropSharpEdges(opt)
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, conn, geo, reference, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, reference, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -460,7 +466,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, conn, geo, reference, o);
+    r = remeshOnce(mesh, conn, reference, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -478,7 +484,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, conn, geo, reference, with);
+      k = remeshOnce(mesh, conn, reference, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),
