@@ -36,6 +36,13 @@ if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
   set(RMIQ_HAVE_CHOLMOD TRUE)
 endif()
 
+# LAPACK (Debian liblapack-dev; OpenBLAS's at run time when installed) for the dense
+# Cholesky of the interior point (solver/dense_cholesky.h); Eigen's LLT without it.
+find_package(LAPACK QUIET)
+if(LAPACK_FOUND)
+  set(RMIQ_HAVE_LAPACK TRUE)
+endif()
+
 if(RMIQ_BUILD_TESTS)
   find_package(GTest QUIET)
   rmiq_require(GTest_FOUND libgtest-dev)

@@ -323,11 +323,19 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   out.rootFeasible = true;
   out.rootBound = g.energy(root.x);
   Candidate& best = out.best;
+  // The rounding's fallbacks stop at half the budget, but never before they had
+  // roundingRootTimes x what the root took: when one relaxation costs more than the budget
+  // (Input_wheel edge-rel 0.025: a 9-15 s root for a 10 s limit, 1 s at the ladder's larger
+  // scales), the deadline had passed before the first fallback, every scale failed on a few
+  // separators, and the result was 1.9M quads at scale 32.
+  const Clock::time_point tRoot = Clock::now();
+  const Clock::time_point roundingDeadline = std::max(
+      t0 + std::chrono::duration_cast<Clock::duration>(
+               std::chrono::duration<double>(0.5 * timeBudget)),
+      tRoot + std::chrono::duration_cast<Clock::duration>(opt.roundingRootTimes * (tRoot - t0)));
   for (double step : {1.0, 2.0, 4.0}) {
-    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step,
-                           t0 + std::chrono::duration_cast<Clock::duration>(
-                                    std::chrono::duration<double>(0.5 * timeBudget)),
-                           cancel);
+    best =
+        roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step, roundingDeadline, cancel);
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));

@@ -43,6 +43,9 @@ struct MiqpOptions {
   // cap of 50 nodes, 889 at scale 1 without).
   Index firstIncumbentNodes = 200;
   double firstIncumbentTimeFraction = 0.1;
+  // The rounding heuristic's fallbacks (several relaxations each) stop at half a search's
+  // time budget, or after this many times the root relaxation's time, whichever is later.
+  double roundingRootTimes = 2;
   double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together

@@ -8,6 +8,7 @@
 
 #include "solver/active_set.h"
 #include "solver/cholesky.h"
+#include "solver/dense_cholesky.h"
 #include "solver/elimination.h"
 #include "solver/normal_matrix.h"
 #include "solver/qp.h"
@@ -347,16 +348,18 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
     if (stops(st, a, (Ct * g).lpNorm<Eigen::Infinity>(), rp, mu, opt, scaleD, scaleP)) return;
     // Dependent rows make K singular; once s/z underflows against K the system is semidefinite:
     // a growing diagonal shift only damps the step (the residuals decide convergence).
-    Eigen::MatrixXd D = K;
-    D.diagonal() += s.cwiseQuotient(z);
-    Eigen::LLT<Eigen::MatrixXd> small(D);  // blocked: several times faster than LDLT at k ~ 1000
-    for (double shift = 1e-14 * diagMax; small.info() != Eigen::Success && shift <= 1e-4 * diagMax;
-         shift *= 100) {
-      Eigen::MatrixXd Ds = D;
-      Ds.diagonal().array() += shift;
-      small.compute(Ds);
-    }
-    if (small.info() != Eigen::Success) {
+    const Vector sz = s.cwiseQuotient(z);
+    auto shifted = [&](double shift) {
+      Eigen::MatrixXd D = K;
+      D.diagonal() += sz;
+      D.diagonal().array() += shift;
+      return D;
+    };
+    DenseCholesky small;  // (LLT: several times faster than LDLT at k ~ 1000)
+    small.compute(shifted(0));
+    for (double shift = 1e-14 * diagMax; !small.ok() && shift <= 1e-4 * diagMax; shift *= 100)
+      small.compute(shifted(shift));
+    if (!small.ok()) {
       st.status = QpStatus::NumericalFailure;
       st.message = "the interior-point system is singular";
       return;
