@@ -73,6 +73,24 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
   return c;
 }
 
+// When the rounding's fallbacks stop. Past `soft` (half the search's time budget) they go on
+// while fewer than `minSolves` relaxations have been solved, but never past `hard`: where one
+// relaxation costs more than the budget (Input_wheel edge-rel 0.025: a 7-15 s root for a 10 s
+// limit, about 1 s per scale of the ladder), the fallbacks were out of time before their first
+// solve, every scale failed on a few separators, and the result was 1.9M quads at scale 32.
+// A count, unlike a time, gives the same rounding on a slower or busier machine.
+struct RoundingBudget {
+  Clock::time_point soft, hard;
+  int minSolves = 0;
+  int solves = 0;  // relaxations solved by the rounding so far
+  const std::atomic<bool>* cancel = nullptr;
+  bool late() const {
+    if (cancel && cancel->load()) return true;
+    const Clock::time_point now = Clock::now();
+    return now > hard || (now > soft && solves >= minSolves);
+  }
+};
+
 // Rounds the integer variables of x class by class (cones and feature vertices, iso-values,
 // translations), closest to an integer first, each to the nearest multiple of `step` that keeps
 // the equalities free of non-integer implied values (else the next nearest), re-solving the
@@ -84,9 +102,13 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
 Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
                           const std::function<void(const std::string&)>& log, double step,
-                          Clock::time_point deadline, const std::atomic<bool>* cancel) {
+                          RoundingBudget& budget) {
   const GridProblem& g = red.problem;
-  auto late = [&] { return Clock::now() > deadline || (cancel && cancel->load()); };
+  auto late = [&] { return budget.late(); };
+  auto solve = [&](const std::vector<solver::LinearRow>& rows, const Fixes& f) {
+    ++budget.solves;
+    return solveRelaxation(red, rows, f, qp, active);
+  };
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
   // Separators |delta| >= 1 are tight in the relaxation; rounding the integers in a row moves
@@ -181,8 +203,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
           violatedDeterminedRows(red, fixes, {&red.orientationRows, &rows});
       const Index badOrientation = bad[0], badSeparators = bad[1];
       const bool determinedBad = badOrientation != 0 || badSeparators != 0;
-      const solver::QpResult r =
-          determinedBad ? solver::QpResult{} : solveRelaxation(red, rows, fixes, qp, active);
+      const solver::QpResult r = determinedBad ? solver::QpResult{} : solve(rows, fixes);
       if (log) {
         const std::string why = ": " + std::to_string(badOrientation) + " orientation rows and " +
                                 std::to_string(badSeparators) +
@@ -205,7 +226,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
     auto solveWithMargins = [&] {
       if (sep.empty()) return false;
       restartClass();
-      const solver::QpResult rm = solveRelaxation(red, withMargin(), fixes, qp, active);
+      const solver::QpResult rm = solve(withMargin(), fixes);
       if (log)
         log("round: class " + std::to_string(cls) + ": separators with rounding margin, " +
             "relaxation " + solver::toString(rm.status));
@@ -237,8 +258,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
         auto attempt = [&](const Fixes& t) {
           if (integerConflict(red, t)) return false;
           for (size_t i = 0; i < chunk; ++i) isFixed[open[i]] = 1;
-          const solver::QpResult rr =
-              solveRelaxation(red, margins ? withMargin() : sep, t, qp, active);
+          const solver::QpResult rr = solve(margins ? withMargin() : sep, t);
           if (feasible(rr)) {
             x = rr.x;
             return true;
@@ -323,19 +343,17 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   out.rootFeasible = true;
   out.rootBound = g.energy(root.x);
   Candidate& best = out.best;
-  // The rounding's fallbacks stop at half the budget, but never before they had
-  // roundingRootTimes x what the root took: when one relaxation costs more than the budget
-  // (Input_wheel edge-rel 0.025: a 9-15 s root for a 10 s limit, 1 s at the ladder's larger
-  // scales), the deadline had passed before the first fallback, every scale failed on a few
-  // separators, and the result was 1.9M quads at scale 32.
-  const Clock::time_point tRoot = Clock::now();
-  const Clock::time_point roundingDeadline = std::max(
-      t0 + std::chrono::duration_cast<Clock::duration>(
-               std::chrono::duration<double>(0.5 * timeBudget)),
-      tRoot + std::chrono::duration_cast<Clock::duration>(opt.roundingRootTimes * (tRoot - t0)));
+  // The rounding's time: see RoundingBudget (at most timeLimit after the root).
+  RoundingBudget budget;
+  budget.soft = t0 + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(0.5 * timeBudget));
+  budget.hard =
+      std::max(budget.soft, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(opt.timeLimit)));
+  budget.minSolves = opt.roundingMinRelaxations;
+  budget.cancel = cancel;
   for (double step : {1.0, 2.0, 4.0}) {
-    best =
-        roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step, roundingDeadline, cancel);
+    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step, budget);
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));

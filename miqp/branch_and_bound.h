@@ -44,8 +44,9 @@ struct MiqpOptions {
   Index firstIncumbentNodes = 200;
   double firstIncumbentTimeFraction = 0.1;
   // The rounding heuristic's fallbacks (several relaxations each) stop at half a search's
-  // time budget, or after this many times the root relaxation's time, whichever is later.
-  double roundingRootTimes = 2;
+  // time budget, but not before this many relaxations of the rounding (and at most timeLimit
+  // after the root): the ladder's larger scales have a budget of about one relaxation.
+  int roundingMinRelaxations = 64;
   double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together
