@@ -105,9 +105,11 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
                           RoundingBudget& budget) {
   const GridProblem& g = red.problem;
   auto late = [&] { return budget.late(); };
+  solver::QpOptions bounded = qp;  // no solve of the rounding runs past its hard deadline
+  bounded.deadline = budget.hard;
   auto solve = [&](const std::vector<solver::LinearRow>& rows, const Fixes& f) {
     ++budget.solves;
-    return solveRelaxation(red, rows, f, qp, active);
+    return solveRelaxation(red, rows, f, bounded, active);
   };
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };

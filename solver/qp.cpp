@@ -256,6 +256,15 @@ void restoreBest(IpmState& st, Vector& x, const QpOptions& opt) {
   }
 }
 
+// Past QpOptions::deadline: the iteration ends at its limit (restoreBest decides).
+bool pastDeadline(const QpOptions& opt, IpmState& st) {
+  if (opt.deadline == std::chrono::steady_clock::time_point::max() ||
+      std::chrono::steady_clock::now() <= opt.deadline)
+    return false;
+  st.message = "stopped at the caller's deadline";
+  return true;
+}
+
 double stepTo(const Vector& x, const Vector& dx, double tau) {
   return std::min(1.0, tau * maxStep(x, dx));
 }
@@ -340,7 +349,7 @@ static void interiorPointInSpan(const Eigen::MatrixXd& K, const Vector& b, const
   Vector& s = st.s;
   Vector& z = st.z;
   const double diagMax = std::max(1e-300, K.diagonal().cwiseAbs().maxCoeff());
-  for (int it = 0; it < opt.maxIterations; ++it) {
+  for (int it = 0; it < opt.maxIterations && !pastDeadline(opt, st); ++it) {
     st.iterations = it + 1;
     const Vector g = z - a;  // dy = Z (g + dz)
     const Vector rp = K * a - s - b;
@@ -387,7 +396,7 @@ static void interiorPointSparse(const SparseMatrix& H, const Vector& h, const Sp
   SparseCholesky chol;
   NormalMatrix normal(H, C);
   Index patternNnz = -1;
-  for (int it = 0; it < opt.maxIterations; ++it) {
+  for (int it = 0; it < opt.maxIterations && !pastDeadline(opt, st); ++it) {
     st.iterations = it + 1;
     const Vector rd = H * y + h - Ct * z;
     const Vector rp = C * y - s - d;

@@ -7,6 +7,7 @@
 // interior-point method whose every step is one factorization of the same sparsity pattern.
 #pragma once
 #include <Eigen/Sparse>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <utility>
@@ -49,6 +50,10 @@ struct QpOptions {
   // without interior; the branch-and-bound nodes and small meshes).
   Index maxDenseActiveSet = 600;
   int maxActiveSetIterations = 20000;
+  // The interior point stops at this time (IterationLimit; its best iterate is still accepted
+  // within acceptableTolerance): a caller out of time (the rounding's fallbacks) does not wait
+  // for an infeasible solve's 200 iterations (Input_wheel --layout: 139 s at one scale).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 enum class QpStatus { Optimal, Infeasible, IterationLimit, NumericalFailure };
