@@ -134,9 +134,13 @@ bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, 
   const ClosestHit hit = surface.closest(c);
   const Triangle3& tri = surface.triangle(hit.triangle);
   const Vec3 triNormal = (tri.b - tri.a).cross(tri.c - tri.a);
-  if (strictlyInside(hit.point, tri, triNormal))  // no ties possible: that triangle's normal
+  const double tieAbs = 1e-24 * diagonal * diagonal;
+  // On the surface and strictly inside one triangle: no other triangle can tie, its normal.
+  // Off the surface another sheet can be just as close (a centroid in the middle of a plate:
+  // Input_wheel edge-rel 0.1, a quad around a bore of its 2-unit hub, 1 from both faces).
+  if (hit.distanceSquared <= tieAbs && strictlyInside(hit.point, tri, triNormal))
     return area.dot(triNormal) < 0;
-  const double tieTol = hit.distanceSquared * (1 + 1e-10) + 1e-24 * diagonal * diagonal;
+  const double tieTol = hit.distanceSquared * (1 + 1e-10) + tieAbs;
   std::vector<Index> ties;
   surface.within(c, tieTol, ties);
   Vec3 normal = Vec3::Zero();
@@ -145,6 +149,9 @@ bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, 
     const Vec3 nk = (tr.b - tr.a).cross(tr.c - tr.a);
     if (nk.norm() > 0) normal += nk.normalized();
   }
+  // Opposite sheets equally close cancel: the side is undetermined, so the quad is not
+  // accepted (qmeval's sum of the same unit normals was -1.1e-16 there, its verdict noise).
+  if (normal.norm() <= 1e-6 * static_cast<double>(std::max<size_t>(1, ties.size()))) return true;
   return area.dot(normal) < 0;
 }
 

@@ -55,7 +55,9 @@ struct QuadCheckReport {
 double quadScaledJacobian(const PolyMesh& quads, Index f);
 
 // Quad f turned against the surface: its vector area against the (pseudo-)normal of the
-// surface at the point closest to its centroid. `diagonal`: of the surface's bounding box (ties).
+// surface at the point closest to its centroid (the sum of the unit normals of the triangles
+// tied closest); also true where those normals cancel (opposite sheets equally close: the side
+// is undetermined). `diagonal`: of the surface's bounding box (ties).
 bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface,
                         double diagonal);
 

@@ -222,6 +222,36 @@ TEST(Qp, SparseLaplacianWithPinAndBounds) {
   EXPECT_NEAR(r.x[1901], 10.0, 1e-6);  // the last bound is active
 }
 
+// QpOptions::deadline: an interior point started after it stops before its first iteration
+// (not optimal, its message says why), on both paths (the low-rank one for these few rows and
+// the sparse one); without it the same problem is solved.
+TEST(Qp, DeadlineStopsTheInteriorPoint) {
+  const Index n = 1500;
+  QuadraticProblem p;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Index i = 0; i + 1 < n; ++i) {
+    t.emplace_back(i, i, 1), t.emplace_back(i + 1, i + 1, 1);
+    t.emplace_back(i, i + 1, -1), t.emplace_back(i + 1, i, -1);
+  }
+  p.Q.resize(n, n);
+  p.Q.setFromTriplets(t.begin(), t.end());
+  p.c = Vector::Constant(n, -1.0);
+  p.equalities = {{{{0, 1}}, 0}};
+  for (Index i = 1; i < n; i += 50) p.inequalities.push_back({{{i, -1}}, -10});
+  for (double maxDenseLowRank : {1e8, 0.0}) {  // low rank, then the sparse interior point
+    QpOptions o;
+    o.maxDenseLowRank = maxDenseLowRank;
+    const QpResult solved = solveQp(p, o);
+    EXPECT_EQ(solved.status, QpStatus::Optimal) << solved.message;
+    EXPECT_GT(solved.iterations, 2);
+    o.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    const QpResult stopped = solveQp(p, o);
+    EXPECT_EQ(stopped.status, QpStatus::IterationLimit) << maxDenseLowRank;
+    EXPECT_EQ(stopped.iterations, 0) << maxDenseLowRank;
+    EXPECT_NE(stopped.message.find("deadline"), std::string::npos) << stopped.message;
+  }
+}
+
 // Node-sized problems (a few hundred unknowns, many active rows: several blocks of the dense
 // factor's inverse, long reflections in the active set): the dense active set agrees with the
 // interior point, with the fixes x_k = v (a selection of the free variables, the

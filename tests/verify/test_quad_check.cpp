@@ -2,10 +2,13 @@
 // `check` on known-valid and known-broken quad meshes built in code.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "mesh/examples.h"
 #include "tests/verify/test_meshes.h"
 #include "verify/quad_check.h"
+#include "verify/reference_surface.h"
 
 using namespace rmiq;
 using namespace rmiq::testing;
@@ -17,7 +20,8 @@ TriMesh triangulate(const PolyMesh& q) {
   TriMesh t;
   t.positions = q.positions;
   for (Index f = 0; f < q.numFaces(); ++f)
-    for (Index i = 1; i + 1 < q.degree(f); ++i) t.faces.push_back({q.face(f)[0], q.face(f)[i], q.face(f)[i + 1]});
+    for (Index i = 1; i + 1 < q.degree(f); ++i)
+      t.faces.push_back({q.face(f)[0], q.face(f)[i], q.face(f)[i + 1]});
   return t;
 }
 
@@ -64,8 +68,9 @@ TEST(QuadCheck, FlippedAgainstReference) {
   const PolyMesh q = quadTorus(12, 6);
   const TriMesh ref = triangulate(q);
   PolyMesh reversed = q;
-  for (Index f = 0; f < q.numFaces(); ++f) std::reverse(reversed.corners.begin() + q.faceStart[f],
-                                                        reversed.corners.begin() + q.faceStart[f + 1]);
+  for (Index f = 0; f < q.numFaces(); ++f)
+    std::reverse(reversed.corners.begin() + q.faceStart[f],
+                 reversed.corners.begin() + q.faceStart[f + 1]);
   const auto r = checkQuadMesh(reversed, &ref, fast());
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.flippedQuads, q.numFaces());
@@ -113,4 +118,31 @@ TEST(QuadCheck, DegenerateAndHausdorff) {
   r = checkQuadMesh(big, &unit, fast());
   EXPECT_NEAR(r.hausdorff, 0.05 * std::sqrt(3.0), 1e-12);
   EXPECT_TRUE(r.valid);
+}
+
+// A quad whose centroid is as far from two opposite sheets of the surface (a plate 2 thick,
+// the centroid in its middle plane): the sum of their normals cancels, the quad's side of the
+// surface is undetermined, and it is not accepted. Closest to one sheet it is judged by that
+// sheet's normal: kept with the surface's orientation, flagged against it.
+TEST(QuadCheck, AgainstSurfaceWhenOppositeSheetsTie) {
+  TriMesh plate = examples::cube(4);
+  for (Vec3& p : plate.positions) p = Vec3(20 * p.x(), 20 * p.y(), 2 * p.z());  // z in [-1, 1]
+  const verify::ReferenceSurface surface(plate);
+  PolyMesh q;
+  // A vertical quad through the plate (x in [0.3, 1.3], y = 0.2): centroid z = 0, 1 from both.
+  q.positions = {{0.3, 0.2, 1}, {1.3, 0.2, 1}, {1.3, 0.2, -1}, {0.3, 0.2, -1}};
+  q.addFace({0, 1, 2, 3});
+  EXPECT_TRUE(verify::quadAgainstSurface(q, 0, surface.bvh, surface.diagonal));
+  // Lying on the top face (z = 1, outward normal +z), counter-clockwise seen from above.
+  PolyMesh top;
+  top.positions = {{0.3, 0.2, 1}, {1.3, 0.2, 1}, {1.3, 1.2, 1}, {0.3, 1.2, 1}};
+  top.addFace({0, 1, 2, 3});
+  EXPECT_FALSE(verify::quadAgainstSurface(top, 0, surface.bvh, surface.diagonal));
+  // 0.1 above it (off the surface, the bottom sheet 2.1 away): still judged by the top face.
+  PolyMesh above = top;
+  for (Vec3& p : above.positions) p.z() += 0.1;
+  EXPECT_FALSE(verify::quadAgainstSurface(above, 0, surface.bvh, surface.diagonal));
+  PolyMesh reversed = top;
+  std::reverse(reversed.corners.begin(), reversed.corners.end());
+  EXPECT_TRUE(verify::quadAgainstSurface(reversed, 0, surface.bvh, surface.diagonal));
 }
