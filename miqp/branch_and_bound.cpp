@@ -78,7 +78,7 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
 // relaxation costs more than the budget (Input_wheel edge-rel 0.025: a 7-15 s root for a 10 s
 // limit, about 1 s per scale of the ladder), the fallbacks were out of time before their first
 // solve, every scale failed on a few separators, and the result was 1.9M quads at scale 32.
-// A count, unlike a time, gives the same rounding on a slower or busier machine.
+// A count, unlike a time, does not shrink on a slower or busier machine.
 struct RoundingBudget {
   Clock::time_point soft, hard;
   int minSolves = 0;

@@ -2,6 +2,7 @@
 #include "solver/dense_cholesky.h"
 
 #include <climits>
+#include <utility>
 
 #ifdef RMIQ_HAVE_LAPACK
 extern "C" {  // LAPACK's Fortran interface (liblapack.so, reference or OpenBLAS)
