@@ -201,9 +201,11 @@ TEST(Qp, ActiveSetCertifiesInfeasibility) {
   }
 }
 
-TEST(Qp, SparseLaplacianWithPinAndBounds) {
-  // A path graph Laplacian pinned at one end by an equality, with upper bounds on the rest.
-  const Index n = 2000;
+namespace {
+
+// A path graph Laplacian of n vertices pinned at vertex 0 by an equality, a linear term that
+// pushes the values up, and upper bounds x_i <= 10 at every `stride`-th vertex from 1 on.
+QuadraticProblem pinnedPathWithBounds(Index n, Index stride) {
   QuadraticProblem p;
   std::vector<Eigen::Triplet<double>> t;
   for (Index i = 0; i + 1 < n; ++i) {
@@ -214,7 +216,14 @@ TEST(Qp, SparseLaplacianWithPinAndBounds) {
   p.Q.setFromTriplets(t.begin(), t.end());
   p.c = Vector::Constant(n, -1.0);  // pushes values up
   p.equalities = {{{{0, 1}}, 0}};
-  for (Index i = 1; i < n; i += 100) p.inequalities.push_back({{{i, -1}}, -10});  // x_i <= 10
+  for (Index i = 1; i < n; i += stride) p.inequalities.push_back({{{i, -1}}, -10});  // x_i <= 10
+  return p;
+}
+
+}  // namespace
+
+TEST(Qp, SparseLaplacianWithPinAndBounds) {
+  const QuadraticProblem p = pinnedPathWithBounds(2000, 100);
   const QpResult r = solveQp(p);
   ASSERT_EQ(r.status, QpStatus::Optimal) << r.message;
   EXPECT_NEAR(r.x[0], 0, 1e-9);
@@ -226,18 +235,7 @@ TEST(Qp, SparseLaplacianWithPinAndBounds) {
 // (not optimal, its message says why), on both paths (the low-rank one for these few rows and
 // the sparse one); without it the same problem is solved.
 TEST(Qp, DeadlineStopsTheInteriorPoint) {
-  const Index n = 1500;
-  QuadraticProblem p;
-  std::vector<Eigen::Triplet<double>> t;
-  for (Index i = 0; i + 1 < n; ++i) {
-    t.emplace_back(i, i, 1), t.emplace_back(i + 1, i + 1, 1);
-    t.emplace_back(i, i + 1, -1), t.emplace_back(i + 1, i, -1);
-  }
-  p.Q.resize(n, n);
-  p.Q.setFromTriplets(t.begin(), t.end());
-  p.c = Vector::Constant(n, -1.0);
-  p.equalities = {{{{0, 1}}, 0}};
-  for (Index i = 1; i < n; i += 50) p.inequalities.push_back({{{i, -1}}, -10});
+  const QuadraticProblem p = pinnedPathWithBounds(1500, 50);
   for (double maxDenseLowRank : {1e8, 0.0}) {  // low rank, then the sparse interior point
     QpOptions o;
     o.maxDenseLowRank = maxDenseLowRank;
