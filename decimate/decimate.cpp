@@ -45,6 +45,15 @@ double cornerAngle(const Vec2& p, const Vec2& a, const Vec2& b) {  // angle at p
   return std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
 }
 
+// Positively oriented (exactly) and not flatter than `flatness`: twice the area over the
+// longest edge squared (DecimateOptions::minTriangleFlatness).
+bool properTriangle(const Vec2& a, const Vec2& b, const Vec2& c, double flatness) {
+  if (orient2d(a, b, c) <= 0) return false;
+  const Vec2 u = b - a, v = c - a, w = c - b;
+  const double longest = std::max({u.squaredNorm(), v.squaredNorm(), w.squaredNorm()});
+  return u.x() * v.y() - u.y() * v.x() >= flatness * longest;
+}
+
 // M_- under construction: face slots with corner vertices and uv, per halfedge the opposite
 // and the transition, per face the chart map.
 struct Work {
@@ -208,7 +217,8 @@ struct Work {
       const Index h = ringA[k], f = fc(h);
       if (to(h) == b || from(prv(h)) == b) continue;
       bIn[k] = static_cast<Index>(k) == bk ? bLocal : G[k](bStart);
-      if (orient2d(bIn[k], uv[f][(h + 1) % 3], uv[f][(h + 2) % 3]) <= 0) {
+      if (!properTriangle(bIn[k], uv[f][(h + 1) % 3], uv[f][(h + 2) % 3],
+                          opt.minTriangleFlatness)) {
         ++st.rejectedOrientation;
         return false;
       }
@@ -284,7 +294,9 @@ struct Work {
     for (Index x : ringB) mark[to(x)] = stamp;
     if (mark[d] == stamp) return false;
     const Vec2 d0 = tr[g](d1), c1 = tr[h](c0);
-    if (orient2d(c0, a0, d0) <= 0 || orient2d(d1, b1, c1) <= 0) return false;
+    if (!properTriangle(c0, a0, d0, opt.minTriangleFlatness) ||
+        !properTriangle(d1, b1, c1, opt.minTriangleFlatness))
+      return false;
     // save the old halfedges
     const Index hb = nxt(h), hc = prv(h), ga = nxt(g), gd = prv(g);
     const Index oHb = opp[hb], oHc = opp[hc], oGa = opp[ga], oGd = opp[gd];

@@ -44,8 +44,8 @@ class Connectivity;
 namespace rmiq::decimate {
 
 struct DecimateOptions {
-  bool collapses = true;             // halfedge collapses (false: M_- = M_relaxed, maps are identities)
-  bool delaunayFlips = true;         // intrinsic Delaunay flips between the collapse passes
+  bool collapses = true;      // halfedge collapses (false: M_- = M_relaxed, maps are identities)
+  bool delaunayFlips = true;  // intrinsic Delaunay flips between the collapse passes
   // Paper Sec. 3.4: feature vertices are fixed, collapses between different feature lines are
   // forbidden; a vertex inside a feature curve may be collapsed into its neighbour along the
   // curve. false: every vertex on a feature curve or the boundary is kept.
@@ -56,15 +56,21 @@ struct DecimateOptions {
   // A vertex is removed only if the angle sum of its ring is 2 pi (pi per curve side) to this
   // tolerance: a regular vertex of the flat domain, not a branch point.
   double flatAngleTolerance = 1e-6;
+  // A collapse or flip is refused if a triangle it makes is flatter than this (twice its area
+  // over its longest edge squared), however exactly positive: collapses along a straight
+  // boundary made a triangle of three boundary vertices on one iso-line (the disk at edge-rel
+  // 0.1, height 4e-16 over length 1.85), whose barycenter then lay on the boundary and left the
+  // relaxed domain by one ulp.
+  double minTriangleFlatness = 1e-10;
   // Flip when the two opposite angles sum to more than pi + this (terminates on cocircular sets).
   double delaunayTolerance = 1e-10;
   int maxRounds = 200;               // collapse + flip rounds
   Index maxCollapses = -1;           // stop after this many collapses (-1: no limit; for tests)
   bool splitIntegerCritical = true;  // Sec. 3.2 "Splitting Integer-critical Edges"
   // The paper splits the edges opposite angles above 110 degrees. Any triangle with three
-  // cones (off the feature curves) is fully determined once they are rounded, and many such triangles make
-  // rounding infeasible for a depth-first search (botijo edge-rel 0.05: no valid map at the
-  // requested size with 110, one within 1 s with 0). 0: one edge of every such triangle.
+  // cones (off the feature curves) is fully determined once they are rounded, and many such
+  // triangles make rounding infeasible for a depth-first search (botijo edge-rel 0.05: no valid map
+  // at the requested size with 110, one within 1 s with 0). 0: one edge of every such triangle.
   double criticalAngleDeg = 0.0;
   double featureCriticalAngleDeg = 110.0;  // triangles with a feature vertex (the paper's)
   // Singular vertices for integer-critical triangles: cones, and (true) feature vertices too,
@@ -77,7 +83,7 @@ struct DecimateOptions {
 struct RelaxedDomain {
   std::vector<Vec3> positions;
   std::vector<std::array<Index, 3>> faces;
-  std::vector<Vec2> uv;        // per corner
+  std::vector<Vec2> uv;         // per corner
   std::vector<Index> opposite;  // per halfedge, kInvalid on the boundary
   std::vector<Rigid> transition;
   Index numFaces() const { return static_cast<Index>(faces.size()); }
@@ -109,17 +115,18 @@ struct DecimateStats {
 };
 
 struct DecimatedMap {
-  ParamMesh mesh;                  // M_-: vertex positions on the input surface, corner uv per face chart
+  ParamMesh mesh;  // M_-: vertex positions on the input surface, corner uv per face chart
   std::vector<Index> inputVertex;  // per M_- vertex: its input vertex, kInvalid for split vertices
   std::vector<Index> minusVertex;  // per input vertex: its M_- vertex or kInvalid (removed)
   std::vector<char> singular;      // per M_- vertex: cone or feature vertex
   std::vector<char> cone;          // per M_- vertex: cone
   std::vector<char> feature;       // per M_- vertex: feature vertex
   std::vector<Index> opposite;     // per halfedge of M_-
-  std::vector<Rigid> transition;   // per halfedge: chart(face h) -> chart(face opp h); identity on the boundary
+  std::vector<Rigid>
+      transition;  // per halfedge: chart(face h) -> chart(face opp h); identity on the boundary
   std::vector<char> featureHalfedge;  // per halfedge: on a feature curve or the boundary
-  std::vector<ChartMap> chart;     // Psi per face
-  RelaxedDomain relaxed;           // what the chart maps point into
+  std::vector<ChartMap> chart;        // Psi per face
+  RelaxedDomain relaxed;              // what the chart maps point into
   DecimateStats stats;
   Index numVertices() const { return mesh.mesh.numVertices(); }
   Index numFaces() const { return mesh.mesh.numFaces(); }
@@ -130,20 +137,23 @@ struct DecimatedMap {
 // always curves).
 DecimatedMap decimate(const ParamMesh& relaxed, const std::vector<Index>& cones,
                       const std::vector<Index>& featureVertices,
-                      const std::vector<std::array<Index, 2>>& featureEdges, const DecimateOptions& options = {});
+                      const std::vector<std::array<Index, 2>>& featureEdges,
+                      const DecimateOptions& options = {});
 
 // From the front stages: cones and feature vertices of `singularities`, curves of `features`.
-DecimatedMap decimate(const param::RelaxedMap& relaxed, const Connectivity& conn, const field::FeatureGraph& features,
-                      const field::Singularities& singularities, const DecimateOptions& options = {});
+DecimatedMap decimate(const param::RelaxedMap& relaxed, const Connectivity& conn,
+                      const field::FeatureGraph& features,
+                      const field::Singularities& singularities,
+                      const DecimateOptions& options = {});
 
 // ---- the map back (locate.cpp) ----
 
 struct RelaxedPoint {
-  Index face = kInvalid;     // triangle of M_relaxed (= input triangle)
-  Vec3 bary = Vec3::Zero();  // barycentric coordinates in it (clamped to the triangle)
-  Vec2 uv = Vec2::Zero();    // the point in that triangle's chart
+  Index face = kInvalid;         // triangle of M_relaxed (= input triangle)
+  Vec3 bary = Vec3::Zero();      // barycentric coordinates in it (clamped to the triangle)
+  Vec2 uv = Vec2::Zero();        // the point in that triangle's chart
   Vec3 position = Vec3::Zero();  // on the input surface
-  bool ok = false;           // false if the walk failed
+  bool ok = false;               // false if the walk failed
 };
 
 // Straight walk on M_relaxed from `start` (inside face `face`, its chart) to `target` (same
@@ -160,8 +170,8 @@ RelaxedPoint locateOnInput(const DecimatedMap& map, Index face, const Vec3& bary
 // input vertex located.
 struct Overlay {
   struct Seed {
-    Index minusFace = kInvalid;  // triangle of M_- containing the seed point
-    Rigid toMinus;               // chart of the relaxed triangle -> chart of minusFace
+    Index minusFace = kInvalid;      // triangle of M_- containing the seed point
+    Rigid toMinus;                   // chart of the relaxed triangle -> chart of minusFace
     Vec2 anchor = Vec2::Zero();      // the seed point in the relaxed triangle's chart
     Vec2 minusPoint = Vec2::Zero();  // the same point in the chart of minusFace
   };
@@ -183,7 +193,8 @@ struct MinusPoint {
   bool ok = false;
 };
 // A point of the input (relaxed triangle, barycentric coordinates) in M_-.
-MinusPoint locateInMinus(const DecimatedMap& map, const Overlay& overlay, Index relaxedFace, const Vec3& bary);
+MinusPoint locateInMinus(const DecimatedMap& map, const Overlay& overlay, Index relaxedFace,
+                         const Vec3& bary);
 
 // ---- energies on M_- (energy.cpp) ----
 

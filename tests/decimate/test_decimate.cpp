@@ -3,6 +3,7 @@
 // positively oriented (exact), the same flat domain (area), E4 of the identity zero, no
 // integer-critical edge left, and the map back round-trips.
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdio>
@@ -41,9 +42,15 @@ void expectValid(const Case& c, const std::string& name) {
   const auto& d = c.d;
   const auto& st = d.stats;
   EXPECT_EQ(c.r.flips.flipped + c.r.flips.degenerate, 0);
-  for (Index f = 0; f < d.numFaces(); ++f)
-    EXPECT_GT(orient2d(d.mesh.uv[3 * f], d.mesh.uv[3 * f + 1], d.mesh.uv[3 * f + 2]), 0)
+  for (Index f = 0; f < d.numFaces(); ++f) {
+    const Vec2 *p = &d.mesh.uv[3 * f], u = p[1] - p[0], v = p[2] - p[0], w = p[2] - p[1];
+    EXPECT_GT(orient2d(p[0], p[1], p[2]), 0) << name << " face " << f;
+    // no sliver: three boundary vertices on one iso-line once made a triangle of height 4e-16
+    const double longest = std::max({u.squaredNorm(), v.squaredNorm(), w.squaredNorm()});
+    EXPECT_GE(u.x() * v.y() - u.y() * v.x(),
+              decimate::DecimateOptions{}.minTriangleFlatness * longest)
         << name << " face " << f;
+  }
   EXPECT_EQ(st.flippedOrDegenerate, 0);
   EXPECT_NEAR(st.decimatedArea, st.relaxedArea, 1e-9 * std::abs(st.relaxedArea)) << name;
   EXPECT_EQ(st.walkFailures, 0) << name;
