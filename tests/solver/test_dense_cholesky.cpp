@@ -61,7 +61,8 @@ TEST(DenseCholesky, RefusesMatricesThatAreNotPositiveDefinite) {
   EXPECT_FALSE(chol.compute(indefinite));
   EXPECT_FALSE(chol.ok());
   // Rank deficient: a vector v v' of rank one in 3 dimensions.
-  const Eigen::Vector3d v(1, 2, 3);
+  // (a dynamic-size v: GCC 12 warns, wrongly, about Eigen's AVX loads from a Vector3d here)
+  const Eigen::VectorXd v = (Eigen::VectorXd(3) << 1, 2, 3).finished();
   EXPECT_FALSE(chol.compute(v * v.transpose()));
   // Empty is trivially fine.
   EXPECT_TRUE(chol.compute(Eigen::MatrixXd(0, 0)));
