@@ -14,9 +14,9 @@ option(RMIQ_SANITIZE "Build with AddressSanitizer and UBSan (debug test build)" 
 option(RMIQ_BUILD_TESTS "Build the GoogleTest suite" ON)
 # The integer search's dense kernels (Eigen: the active set's Householder updates, the low-rank
 # interior point) are compiled for baseline x86-64 (SSE2) otherwise; with AVX2/FMA they run
-# 2-3x faster (botijo's miqp stage 0.97 -> 0.48 s). scripts/setup turns it on; a binary for
-# other machines needs it OFF. No contraction into FMA in our own scalar code: the filters of
-# the exact predicates assume separately rounded products.
+# 2-3x faster (botijo edge-rel 0.2, miqp stage: 1.0-1.4 -> 0.45-0.5 s). scripts/setup turns it
+# on; a binary for other machines needs it OFF. No contraction into FMA in our own scalar
+# code: the filters of the exact predicates assume separately rounded products.
 option(RMIQ_NATIVE "Optimise for the CPU of the building machine (-march=native)" OFF)
 if(RMIQ_NATIVE)
   include(CheckCXXCompilerFlag)
