@@ -159,6 +159,10 @@ struct RelaxedPoint {
 // Straight walk on M_relaxed from `start` (inside face `face`, its chart) to `target` (same
 // chart): the face containing target and the chart change into it. Returns false if the walk
 // left the domain through the boundary or ran out of steps (the last face is returned then).
+// The walk's decisions are exact; only where they lead out through a boundary edge is a target
+// on that edge to 1e-12 of the coordinates taken as reached (round-off of a point computed in
+// another chart), and a segment along the boundary past a vertex goes on through the face's
+// other edge there.
 bool walkRelaxed(const RelaxedDomain& domain, Index& face, Rigid& change, Vec2 start, Vec2 target);
 
 // A point of M_- (face, barycentric coordinates) on the input surface.

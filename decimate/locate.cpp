@@ -30,11 +30,27 @@ namespace {
 
 enum class Walk { Reached, Boundary, Steps };
 
+// Whether q lies on the segment ab up to round-off: at most 1e-12 of the coordinates' magnitude
+// off its line, and between its end points to the same tolerance. A target computed in another
+// chart or as a barycenter of a triangle along a straight boundary can be an ulp outside.
+bool onSegmentWithinRoundoff(const Vec2& a, const Vec2& b, const Vec2& q) {
+  constexpr double kRel = 1e-12;
+  const Vec2 e = b - a, d = q - a;
+  const double len2 = e.squaredNorm();
+  if (!(len2 > 0)) return false;
+  const double scale =
+      std::max({1.0, a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), q.cwiseAbs().maxCoeff()});
+  const double len = std::sqrt(len2), tol = kRel * scale;
+  const double off = std::abs(e.x() * d.y() - e.y() * d.x()) / len;
+  const double along = e.dot(d) / len;
+  return off <= tol && along >= -tol && along <= len + tol;
+}
+
 // Straight walk over a triangle mesh with per-corner chart coordinates and per-halfedge
 // transitions (M_relaxed or M_-): from s (in `face`, its chart) towards q. Every decision is an
 // exact orient2d on the current chart's stored corners and the transformed target.
-Walk walkCharts(const std::vector<Vec2>& uv, const std::vector<Index>& opposite, const std::vector<Rigid>& transition,
-                Index& face, Rigid& change, Vec2 s, Vec2 q) {
+Walk walkCharts(const std::vector<Vec2>& uv, const std::vector<Index>& opposite,
+                const std::vector<Rigid>& transition, Index& face, Rigid& change, Vec2 s, Vec2 q) {
   change = Rigid{};
   Index entry = kInvalid;  // halfedge of the current face we came in through
   const Index maxSteps = 4 * static_cast<Index>(opposite.size() / 3) + 16;
@@ -46,15 +62,25 @@ Walk walkCharts(const std::vector<Vec2>& uv, const std::vector<Index>& opposite,
       if (orient2d(p[i], p[(i + 1) % 3], q) < 0) out[nOut++] = i;
     }
     if (nOut == 0) return Walk::Reached;
-    int e = out[0];
-    if (nOut == 2) {  // q beyond two edges: which side of their shared vertex does the segment pass?
+    int e = out[0], other = -1;
+    if (nOut ==
+        2) {  // q beyond two edges: which side of their shared vertex does the segment pass?
       int i = out[0], j = out[1];
       if ((i + 1) % 3 != j) std::swap(i, j);  // edge i ends where edge j starts
       const int o = orient2d(s, q, p[j]);
       e = o > 0 ? i : j;
+      other = o > 0 ? j : i;
     }
-    const Index h = 3 * face + e, o = opposite[h];
-    if (o == kInvalid) return Walk::Boundary;
+    Index h = 3 * face + e, o = opposite[h];
+    if (o == kInvalid) {
+      // The exact decisions lead out of the domain. Only round-off can have put the target there
+      // if it is on this boundary edge (then this face is its face), or if the segment runs
+      // along the boundary past the shared vertex (then the other edge goes on).
+      if (onSegmentWithinRoundoff(p[e], p[(e + 1) % 3], q)) return Walk::Reached;
+      if (other < 0 || opposite[3 * face + other] == kInvalid) return Walk::Boundary;
+      e = other;
+      h = 3 * face + e, o = opposite[h];
+    }
     const Rigid& g = transition[h];
     s = g(s), q = g(q);
     change = g.after(change);
@@ -132,7 +158,8 @@ Overlay buildOverlay(const DecimatedMap& map) {
       Index face = sd.minusFace;
       Rigid change;
       const Vec2 target = sd.toMinus(mid);
-      const Walk w = walkCharts(map.mesh.uv, map.opposite, map.transition, face, change, sd.minusPoint, target);
+      const Walk w = walkCharts(map.mesh.uv, map.opposite, map.transition, face, change,
+                                sd.minusPoint, target);
       if (w == Walk::Steps) {
         ++ov.seedFailures;
         continue;
@@ -141,7 +168,8 @@ Overlay buildOverlay(const DecimatedMap& map) {
       next.minusFace = face;
       next.minusPoint = change(target);
       next.toMinus = change.after(sd.toMinus).after(d.transition[h].inverse());
-      next.anchor = 0.5 * (d.uv[o] + d.uv[3 * tn + (o + 1) % 3]);  // the same midpoint in the chart of t'
+      next.anchor =
+          0.5 * (d.uv[o] + d.uv[3 * tn + (o + 1) % 3]);  // the same midpoint in the chart of t'
       queue.push_back(tn);
     }
   }
@@ -182,7 +210,8 @@ MinusPoint locateInMinus(const DecimatedMap& map, const Overlay& ov, Index t, co
   Index face = sd.minusFace;
   Rigid change;
   const Vec2 target = sd.toMinus(q);
-  const Walk w = walkCharts(map.mesh.uv, map.opposite, map.transition, face, change, sd.minusPoint, target);
+  const Walk w =
+      walkCharts(map.mesh.uv, map.opposite, map.transition, face, change, sd.minusPoint, target);
   r.face = face;
   r.uv = change(target);
   const Vec2* P = &map.mesh.uv[3 * face];

@@ -3,10 +3,11 @@
 // positively oriented (exact), the same flat domain (area), E4 of the identity zero, no
 // integer-critical edge left, and the map back round-trips.
 #include <gtest/gtest.h>
-#include <algorithm>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "mesh/examples.h"
@@ -180,6 +181,40 @@ TEST(Decimate, BuiltInMeshesGetFewVertices) {
     }
     RecordProperty(name + "_vertices", c.d.numVertices());
   }
+}
+
+// The unit square as two triangles, boundary all around, one chart.
+decimate::RelaxedDomain unitSquare() {
+  decimate::RelaxedDomain d;
+  d.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  d.faces = {{0, 1, 2}, {0, 2, 3}};
+  d.uv = {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(0, 0), Vec2(1, 1), Vec2(0, 1)};
+  d.opposite = {kInvalid, kInvalid, 3, 2, kInvalid, kInvalid};
+  d.transition.assign(6, decimate::Rigid{});
+  return d;
+}
+
+TEST(Decimate, WalkReachesATargetAnUlpOutsideTheBoundary) {
+  const decimate::RelaxedDomain d = unitSquare();
+  // From face 1 across the diagonal to the bottom edge, one ulp below it (round-off of a
+  // barycenter along a straight boundary): reached, in face 0.
+  Index face = 1;
+  decimate::Rigid change;
+  const double below = -std::numeric_limits<double>::denorm_min();
+  EXPECT_TRUE(decimate::walkRelaxed(d, face, change, Vec2(0.1, 0.5), Vec2(0.5, below)));
+  EXPECT_EQ(face, 0);
+  face = 0;
+  EXPECT_TRUE(decimate::walkRelaxed(d, face, change, Vec2(0.75, 0.25),
+                                    Vec2(std::nextafter(1.0, 2.0), 0.5)));
+  EXPECT_EQ(face, 0);
+  // Really outside: the walk stops on the boundary.
+  face = 1;
+  EXPECT_FALSE(decimate::walkRelaxed(d, face, change, Vec2(0.1, 0.5), Vec2(0.5, -1e-6)));
+  face = 0;
+  EXPECT_FALSE(decimate::walkRelaxed(d, face, change, Vec2(0.75, 0.25), Vec2(1.5, 0.5)));
+  // Along the bottom edge past its end, one ulp below it: not on that edge's segment.
+  face = 0;
+  EXPECT_FALSE(decimate::walkRelaxed(d, face, change, Vec2(0.75, 0.25), Vec2(1.5, below)));
 }
 
 TEST(Decimate, RoundTripThroughTheMapBack) {
