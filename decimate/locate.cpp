@@ -63,8 +63,8 @@ Walk walkCharts(const std::vector<Vec2>& uv, const std::vector<Index>& opposite,
     }
     if (nOut == 0) return Walk::Reached;
     int e = out[0], other = -1;
-    if (nOut ==
-        2) {  // q beyond two edges: which side of their shared vertex does the segment pass?
+    // q beyond two edges: which side of their shared vertex does the segment pass?
+    if (nOut == 2) {
       int i = out[0], j = out[1];
       if ((i + 1) % 3 != j) std::swap(i, j);  // edge i ends where edge j starts
       const int o = orient2d(s, q, p[j]);
