@@ -3,8 +3,17 @@
 
 #include <algorithm>
 
+#include "mesh/two_threads.h"
+
 namespace rmiq::solver {
-// Defaults: 4e7 pairs are 160 MB of slots, n = 8000 a dense accumulator of 512 MB.
+namespace {
+// Products and entries of one assembly above which its columns are split between two threads
+// (a thread costs some tens of microseconds; this is about a millisecond of work).
+constexpr double kTwoThreadWork = 5e5;
+}  // namespace
+
+// Defaults: 4e7 pairs is about a second of symbolic product, n = 8000 a dense accumulator of
+// 512 MB.
 NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double maxPairs,
                            Index maxDense) {
   const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = C;
@@ -16,7 +25,7 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
     const double k = static_cast<double>(rows.outerIndexPtr()[r + 1] - rows.outerIndexPtr()[r]);
     pairs += 0.5 * k * (k + 1);
   }
-  mode_ = pairs <= maxPairs ? Mode::Slots : n <= maxDense ? Mode::Dense : Mode::Generic;
+  mode_ = pairs <= maxPairs ? Mode::Columns : n <= maxDense ? Mode::Dense : Mode::Generic;
   if (mode_ == Mode::Generic) {
     h_ = H;
     c_ = C;
@@ -40,56 +49,44 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
     return;
   }
   // Pattern: H's lower triangle and every pair of columns that share a row of C (structural,
-  // so a product that happens to cancel keeps its slot), column by column with a marker
+  // so a product that happens to cancel keeps its place), column by column with a marker
   // (Gustavson's symbolic product): no triplet list. Building 15 M pairs as triplets took
   // 2.6 s of a 3.2 s interior point (Input_wheel edge-rel 0.05, separator rows of up to 724
   // terms); the iterations themselves 0.6 s.
   const size_t terms = cols_.size();
-  std::vector<int> termRow(terms);
+  termRow_.resize(terms);
   for (Index r = 0; r < m; ++r)
-    std::fill(termRow.begin() + rowStart_[r], termRow.begin() + rowStart_[r + 1],
+    std::fill(termRow_.begin() + rowStart_[r], termRow_.begin() + rowStart_[r + 1],
               static_cast<int>(r));
-  // The terms of each column (ascending rows, so slots are written in a cache-friendly order).
-  std::vector<int> colStart(static_cast<size_t>(n) + 1, 0), colTerm(terms);
-  for (int c : cols_) ++colStart[static_cast<size_t>(c) + 1];
-  for (Index j = 0; j < n; ++j) colStart[j + 1] += colStart[j];
+  // The terms of each column, in ascending rows: assemble() adds the rows' products in that
+  // order.
+  colStart_.assign(static_cast<size_t>(n) + 1, 0);
+  colTerm_.resize(terms);
+  for (int c : cols_) ++colStart_[static_cast<size_t>(c) + 1];
+  for (Index j = 0; j < n; ++j) colStart_[j + 1] += colStart_[j];
   {
-    std::vector<int> fill(colStart.begin(), colStart.end() - 1);
-    for (size_t t = 0; t < terms; ++t) colTerm[fill[cols_[t]]++] = static_cast<int>(t);
+    std::vector<int> fill(colStart_.begin(), colStart_.end() - 1);
+    for (size_t t = 0; t < terms; ++t) colTerm_[fill[cols_[t]]++] = static_cast<int>(t);
   }
-  // Slots are ordered as assemble() reads them: by row, then pairs (b, a >= b) of its terms.
-  std::vector<size_t> pairStart(static_cast<size_t>(m) + 1, 0);
-  for (Index r = 0; r < m; ++r) {
-    const size_t len = static_cast<size_t>(rowStart_[r + 1] - rowStart_[r]);
-    pairStart[r + 1] = pairStart[r] + len * (len + 1) / 2;
-  }
-  slot_.assign(pairStart[m], 0);
   const SparseMatrix lowerH = H.triangularView<Eigen::Lower>();
-  std::vector<int> outer(static_cast<size_t>(n) + 1, 0), inner, mark(n, -1), pos(n, 0), column;
+  std::vector<int> outer(static_cast<size_t>(n) + 1, 0), inner, mark(n, -1), column;
   std::vector<double> values;
+  acc_.assign(static_cast<size_t>(n), 0.0);
   for (Index j = 0; j < n; ++j) {
     column.clear();
     auto add = [&](int i) {
       if (mark[i] != j) mark[i] = static_cast<int>(j), column.push_back(i);
     };
     for (SparseMatrix::InnerIterator it(lowerH, j); it; ++it) add(static_cast<int>(it.row()));
-    for (int p = colStart[j]; p < colStart[j + 1]; ++p) {
-      const int t = colTerm[p], e = rowStart_[termRow[t] + 1];
+    for (int p = colStart_[j]; p < colStart_[j + 1]; ++p) {
+      const int t = colTerm_[p], e = rowStart_[termRow_[t] + 1];
       for (int a = t; a < e; ++a) add(cols_[a]);  // columns ascend within a row: all >= j
     }
     std::sort(column.begin(), column.end());
-    for (size_t q = 0; q < column.size(); ++q) pos[column[q]] = static_cast<int>(inner.size() + q);
+    for (SparseMatrix::InnerIterator it(lowerH, j); it; ++it) acc_[it.row()] += it.value();
+    for (int i : column) values.push_back(acc_[i]), acc_[i] = 0.0;
     inner.insert(inner.end(), column.begin(), column.end());
-    values.resize(inner.size(), 0.0);
     outer[j + 1] = static_cast<int>(inner.size());
-    for (SparseMatrix::InnerIterator it(lowerH, j); it; ++it) values[pos[it.row()]] += it.value();
-    for (int p = colStart[j]; p < colStart[j + 1]; ++p) {
-      const int t = colTerm[p], r = termRow[t], b0 = rowStart_[r], e = rowStart_[r + 1];
-      const size_t len = static_cast<size_t>(e - b0), k = static_cast<size_t>(t - b0);
-      // pairs (b, a) of row r before b = b0 + k: len + (len - 1) + ... + (len - k + 1)
-      int* out = slot_.data() + pairStart[r] + k * (2 * len - k + 1) / 2;
-      for (int a = t; a < e; ++a) *out++ = pos[cols_[a]];
-    }
   }
   m_.resize(n, n);
   m_.resizeNonZeros(static_cast<Index>(inner.size()));
@@ -97,6 +94,21 @@ NormalMatrix::NormalMatrix(const SparseMatrix& H, const SparseMatrix& C, double 
   std::copy(inner.begin(), inner.end(), m_.innerIndexPtr());
   std::copy(values.begin(), values.end(), m_.valuePtr());
   hValues_ = std::move(values);
+  // Two column ranges of equal work (the products of each column plus its entries) for two
+  // threads, when there is enough of it to pay for a thread.
+  double work = 0;
+  std::vector<double> upTo(static_cast<size_t>(n) + 1, 0.0);
+  for (Index j = 0; j < n; ++j) {
+    work += outer[j + 1] - outer[j];
+    for (int p = colStart_[j]; p < colStart_[j + 1]; ++p)
+      work += rowStart_[termRow_[colTerm_[p]] + 1] - colTerm_[p];
+    upTo[j + 1] = work;
+  }
+  if (work >= kTwoThreadWork) {
+    split_ =
+        static_cast<Index>(std::lower_bound(upTo.begin(), upTo.end(), 0.5 * work) - upTo.begin());
+    acc2_.assign(static_cast<size_t>(n), 0.0);
+  }
 }
 
 const SparseMatrix& NormalMatrix::assemble(const Vector& w) {
@@ -126,17 +138,29 @@ const SparseMatrix& NormalMatrix::assemble(const Vector& w) {
         v[p] = dense_(m_.innerIndexPtr()[p], j);
     return m_;
   }
+  // Column by column (see the header): the same products, added in the same order (H, then
+  // the rows in ascending order) as a scatter in row order would add them. Every column is
+  // computed alone, so splitting the columns between two threads changes no bit.
   double* v = m_.valuePtr();
-  std::copy(hValues_.begin(), hValues_.end(), v);
-  const int* slot = slot_.data();
-  for (Index r = 0; r < m; ++r) {
-    const int b0 = rowStart_[r], e = rowStart_[r + 1];
-    const double wr = w[r];
-    for (int b = b0; b < e; ++b) {
-      const double wb = wr * vals_[b];
-      for (int a = b; a < e; ++a) v[*slot++] += wb * vals_[a];
+  const int* outer = m_.outerIndexPtr();
+  const int* inner = m_.innerIndexPtr();
+  auto columns = [&](Index first, Index last, double* acc) {
+    for (Index j = first; j < last; ++j) {
+      for (int p = outer[j]; p < outer[j + 1]; ++p) acc[inner[p]] = hValues_[p];
+      for (int p = colStart_[j]; p < colStart_[j + 1]; ++p) {
+        const int t = colTerm_[p], r = termRow_[t], e = rowStart_[r + 1];
+        const double wb = w[r] * vals_[t];
+        for (int a = t; a < e; ++a) acc[cols_[a]] += wb * vals_[a];
+      }
+      for (int p = outer[j]; p < outer[j + 1]; ++p) v[p] = acc[inner[p]];
     }
-  }
+  };
+  const Index n = m_.outerSize();
+  if (split_ > 0 && split_ < n)
+    onTwoThreads([&] { columns(0, split_, acc_.data()); },
+                 [&] { columns(split_, n, acc2_.data()); });
+  else
+    columns(0, n, acc_.data());
   return m_;
 }
 

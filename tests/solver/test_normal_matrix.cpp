@@ -28,7 +28,7 @@ TEST(NormalMatrix, EqualsHPlusCtWCOnEveryWeightVector) {
   for (Index i = 0; i < n; ++i) H.coeffRef(i, i) += 1;  // SPD, full pattern on both sides
   SparseMatrix C = randomSparse(m, n, 0.1, rng);
   C.coeffRef(3, 5) = 0.0;  // a stored zero keeps its slot and contributes nothing
-  // Slots (default limits), the dense accumulator (no slots allowed), the generic product.
+  // Columns (default limits), the dense accumulator (no columns allowed), the generic product.
   for (const auto& [maxPairs, maxDense] :
        {std::pair<double, Index>{4e7, 8000}, {0.0, 8000}, {0.0, 0}}) {
     NormalMatrix normal(H, C, maxPairs, maxDense);
@@ -47,6 +47,30 @@ TEST(NormalMatrix, EqualsHPlusCtWCOnEveryWeightVector) {
         }
     }
   }
+}
+
+// Enough products (about 1.5e6) for the columns to be split between two threads: the split
+// changes no bit against one thread's columns, and both equal the product.
+TEST(NormalMatrix, TwoThreadColumnsEqualOneThreadBitForBit) {
+  std::mt19937 rng(11);
+  const Index n = 300, m = 1500;
+  SparseMatrix H = randomSparse(n, n, 0.01, rng);
+  H = SparseMatrix(SparseMatrix(H.transpose()) * H);
+  for (Index i = 0; i < n; ++i) H.coeffRef(i, i) += 1;
+  const SparseMatrix C = randomSparse(m, n, 0.15, rng);
+  Vector w(m);
+  std::uniform_real_distribution<double> pw(1e-3, 1e3);
+  for (Index i = 0; i < m; ++i) w[i] = pw(rng);
+  NormalMatrix split(H, C), dense(H, C, 0.0, 8000);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(split.assemble(w));
+  const Eigen::MatrixXd b = Eigen::MatrixXd(dense.assemble(w));
+  const Eigen::MatrixXd expected =
+      Eigen::MatrixXd(H + SparseMatrix(C.transpose()) * w.asDiagonal() * C);
+  // The same products in the same order as a scatter in row order: the dense accumulator.
+  EXPECT_EQ(a, b);
+  for (Index j = 0; j < n; ++j)
+    for (Index i = j; i < n; ++i)
+      ASSERT_NEAR(a(i, j), expected(i, j), 1e-9 * (1 + std::fabs(expected(i, j))));
 }
 
 TEST(NormalMatrix, DenseRowsAndAHessianStoredAsItsLowerTriangle) {
