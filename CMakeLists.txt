@@ -28,6 +28,23 @@ if(RMIQ_NATIVE)
   endif()
 endif()
 
+# The Python module (python/, Debian pybind11-dev): the libraries are then compiled
+# position-independent so they link into it.
+option(RMIQ_PYTHON "Build the Python module rmiq (pybind11), when pybind11 is found" ON)
+if(RMIQ_PYTHON)
+  # Debian's interpreter (the one python3-numpy is for), not one earlier on PATH, unless given.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "pybind11 not found: no Python module (apt-get install pybind11-dev)")
+  endif()
+endif()
+
 include(cmake/dependencies.cmake)
 include(cmake/warnings.cmake)
 
@@ -47,6 +64,9 @@ endforeach()
 
 add_subdirectory(cli)
 add_subdirectory(bench)
+if(RMIQ_PYTHON AND pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 if(RMIQ_BUILD_TESTS)
   enable_testing()

@@ -512,4 +512,10 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   return r;
 }
 
+RemeshOptions frontEndDefaults() {
+  RemeshOptions o;
+  o.features.minSharpComponentEdges = 8;  // isolated creases are scan noise
+  return o;
+}
+
 }  // namespace rmiq::remesh

@@ -29,6 +29,11 @@
 
 namespace rmiq::remesh {
 
+// The coarse quad layout preset (`rmiq remesh --layout`, Python `layout=True`): this edge-rel,
+// and this alpha unless the caller asks for another.
+inline constexpr double kLayoutEdgeRel = 0.2;
+inline constexpr double kLayoutAlpha = 0.1;
+
 struct RemeshOptions {
   // Size: quad edge length `sizing.edgeLength` (absolute) or `sizing.edgeRel` x the bounding-box
   // diagonal (default 0.025), or per-vertex `sizing.vertexSizing`; `targetQuads` > 0 overrides
@@ -165,6 +170,11 @@ struct RemeshResult {
   bool valid = false;   // quad mesh and map verified
   std::string message;  // why not, when !valid
 };
+
+// The defaults of the front ends (`rmiq remesh`, the Python module): the options above,
+// except that connected sets of fewer than 8 sharp edges are dropped as scan noise (the
+// library keeps every sharp edge for the built-in meshes of the tests).
+RemeshOptions frontEndDefaults();
 
 // `mesh` must be a valid manifold oriented triangle mesh (mesh/prepare.h).
 RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& options = {});

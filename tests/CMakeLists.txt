@@ -13,3 +13,7 @@ foreach(stage IN LISTS RMIQ_STAGES ITEMS cli)
     add_subdirectory(${stage})
   endif()
 endforeach()
+# The Python module's tests (python/), when it is built.
+if(TARGET rmiq_python)
+  add_subdirectory(python)
+endif()

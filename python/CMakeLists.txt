@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# The Python module `rmiq` (import rmiq): build/python/rmiq.cpython-*.so; PYTHONPATH=build/python.
+# NO_EXTRAS: no link-time optimisation or stripping (the same code as the command line).
+pybind11_add_module(rmiq_python MODULE NO_EXTRAS rmiq_module.cpp)
+set_target_properties(rmiq_python PROPERTIES OUTPUT_NAME rmiq)
+target_link_libraries(rmiq_python PRIVATE rmiq nlohmann_json::nlohmann_json rmiq_warnings)

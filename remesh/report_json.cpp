@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+#include "remesh/report_json.h"
+
+#include "verify/report_json.h"
+
+namespace rmiq::remesh {
+
+nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
+  const RemeshStats& s = r.stats;
+  const miqp::MiqpStats& m = r.integer.stats;
+  nlohmann::json j;
+  j["input"] = verify::toJson(input);
+  j["cones"] = s.cones;
+  j["feature_vertices"] = s.featureVertices;
+  j["feature_edges"] = s.featureEdges;
+  j["sharp_edges"] = s.sharpEdges;
+  j["orientation_constraints"] = s.relaxedOrientationRows;
+  j["flipped_unconstrained"] = s.relaxedFlipsUnconstrained;
+  j["decimated_vertices"] = s.decimatedVertices;
+  j["decimated_faces"] = s.decimatedFaces;
+  j["integer_critical_splits"] = s.integerCriticalSplits;
+  j["separators"] = s.separators;
+  j["separator_rounds"] = s.separatorRounds;
+  j["separator_start_scale"] = s.separatorStartScale;
+  j["miqp"] = {{"integer_vars", m.integerVariables},
+               {"nodes", m.nodes},
+               {"infeasible_nodes", m.infeasibleNodes},
+               {"pruned_nodes", m.prunedNodes},
+               {"incumbents", m.incumbents},
+               {"objective", r.integer.objective},
+               {"bound", r.integer.bound},
+               {"gap", r.integer.gap},
+               {"root_bound", m.rootBound},
+               {"first_incumbent_seconds", m.firstIncumbentSeconds},
+               {"stop", m.stop},
+               {"scale", s.scale},
+               {"seconds", m.seconds}};
+  j["size"] = {{"requested_edge_length", s.requestedEdgeLength},
+               {"achieved_edge_length", s.achievedEdgeLength},
+               {"requested_quads", s.requestedQuads},
+               {"achieved_quads", r.quadCheck.quads},
+               {"scale", s.scale}};
+  if (!r.integerMap.uv.empty()) j["map"] = verify::toJson(r.mapCheck)["map"];
+  const auto& q = r.quadCheck;
+  j["quad_mesh"] = {{"quads", q.quads},
+                    {"irregular_vertices", q.irregularInterior + q.irregularBoundary},
+                    {"valid", q.valid},
+                    {"hausdorff_rel", q.hausdorffRel},
+                    {"mean_distance_rel", q.meanDistanceRel},
+                    {"sj_min", q.sjMin},
+                    {"sj_mean", q.sjMean},
+                    {"folded", q.foldedQuads},
+                    {"flipped", q.flippedQuads},
+                    {"topology_matches", q.topologyMatches}};
+  j["split_cones"] = s.splitCones;
+  j["cancelled_dipoles"] = s.cancelledDipoles;
+  j["cone_quarter_moves"] = s.coneQuarterMoves;
+  j["on_inspection_surface"] = s.onInspectionSurface;
+  j["sharp_features_dropped"] = s.sharpFeaturesDropped;
+  j["scale_limit_reached"] = s.scaleLimitReached;
+  j["energy"] = s.energy;
+  j["refine_levels"] = s.refineLevels;
+  j["folded_before_untangling"] = s.foldedBeforeUntangling;
+  j["extract"] = {{"quads", r.extractStats.quads},
+                  {"unclosed_faces", r.extractStats.unclosedFaces},
+                  {"placement_walk_failures", s.placementWalkFailures},
+                  {"attempts", s.attempts}};
+  j["valid"] = r.valid;
+  if (!r.valid) j["reason"] = r.message;
+  return j;
+}
+
+}  // namespace rmiq::remesh
