@@ -14,5 +14,11 @@ namespace rmiq::param {
 // or missing value, and Error(Mismatch) when the count differs from `fileVertices`.
 std::vector<double> readVertexSizing(const std::string& path, const std::vector<Index>& fileVertex,
                                      Index fileVertices);
+// The same for lengths already in memory, one per input vertex (`what` names their source in
+// the messages): Error(Unreadable) for a non-positive or non-finite one, Error(Mismatch) for
+// another count.
+std::vector<double> mapVertexSizing(const std::vector<double>& perFileVertex,
+                                    const std::vector<Index>& fileVertex, Index fileVertices,
+                                    const std::string& what);
 
 }  // namespace rmiq::param

@@ -14,10 +14,12 @@
 #include <cstdio>
 #include <optional>
 
+#include "field/features.h"
 #include "mesh/error.h"
 #include "mesh/examples.h"
 #include "mesh/io.h"
 #include "mesh/prepare.h"
+#include "param/sizing.h"
 #include "remesh/remesh.h"
 #include "remesh/report_json.h"
 #include "verify/quad_check.h"
@@ -123,10 +125,35 @@ struct Result {
 
 Result remeshArrays(const Positions& vertices, const Indices& faces, double edgeRel, double edge,
                     double quads, bool layout, std::optional<double> alpha, bool features,
-                    std::optional<double> featureAngle, double timeLimit, std::uint64_t seed,
+                    std::optional<double> featureAngle, std::optional<Positions> field,
+                    std::optional<py::array_t<double, py::array::forcecast>> sizing,
+                    std::optional<Indices> featureEdges, double timeLimit, std::uint64_t seed,
                     bool verbose) {
   const PreparedMesh prepared = prepareArrays(vertices, faces);
   remesh::RemeshOptions o = remesh::frontEndDefaults();
+  if (field) o.userField = toPositions(*field, "field");  // per face; prepare keeps the faces
+  if (sizing) {
+    const py::buffer_info b = sizing->request();
+    if (b.ndim != 1) throw Error(ErrorCode::Usage, "sizing: expected one length per vertex");
+    const double* p = static_cast<const double*>(b.ptr);
+    o.sizing.vertexSizing =
+        param::mapVertexSizing(std::vector<double>(p, p + b.shape[0]), prepared.fileVertex,
+                               prepared.summary.fileVertices, "sizing");
+  }
+  if (featureEdges) {
+    if (featureEdges->ndim() != 2 || featureEdges->shape(1) != 2)
+      throw Error(ErrorCode::Usage, "feature_edges: expected a (k, 2) array of vertex indices");
+    std::vector<std::array<Index, 2>> pairs;
+    auto e = featureEdges->unchecked<2>();
+    for (py::ssize_t i = 0; i < featureEdges->shape(0); ++i) {
+      for (int k = 0; k < 2; ++k)
+        if (e(i, k) < 0 || e(i, k) >= prepared.summary.fileVertices)
+          throw Error(ErrorCode::Mismatch, "feature_edges: pair " + std::to_string(i) +
+                                               " refers to vertex " + std::to_string(e(i, k)));
+      pairs.push_back({static_cast<Index>(e(i, 0)), static_cast<Index>(e(i, 1))});
+    }
+    o.userFeatureEdges = field::mapFileVertexPairs(pairs, prepared.fileVertex);
+  }
   o.sizing.edgeRel = layout ? remesh::kLayoutEdgeRel : edgeRel;
   o.sizing.edgeLength = edge;
   o.targetQuads = quads;
@@ -216,13 +243,17 @@ PYBIND11_MODULE(rmiq, m) {
   m.def("remesh", &remeshArrays, py::arg("vertices"), py::arg("faces"), py::kw_only(),
         py::arg("edge_rel") = 0.025, py::arg("edge") = 0.0, py::arg("quads") = 0.0,
         py::arg("layout") = false, py::arg("alpha") = py::none(), py::arg("features") = true,
-        py::arg("feature_angle") = py::none(), py::arg("time_limit") = 30.0, py::arg("seed") = 1,
-        py::arg("verbose") = false,
+        py::arg("feature_angle") = py::none(), py::arg("field") = py::none(),
+        py::arg("sizing") = py::none(), py::arg("feature_edges") = py::none(),
+        py::arg("time_limit") = 30.0, py::arg("seed") = 1, py::arg("verbose") = false,
         "Triangle mesh (vertices (n, 3), faces (m, 3)) -> verified quad mesh. The options are "
         "those of `rmiq remesh`: edge_rel (x bounding-box diagonal), edge (absolute; overrides "
         "edge_rel), quads (approximate count; overrides both), layout (edge_rel 0.2, alpha 0.1), "
         "alpha (0.5: isotropic), features (detect sharp edges), feature_angle (degrees), "
-        "time_limit (seconds of the search), seed (of the sampled distances), verbose (stage "
+        "field ((m, 3): a cross direction per face instead of the smoothest field), sizing "
+        "((n,): target edge length per vertex), feature_edges ((k, 2) vertex pairs kept as "
+        "quad edges), time_limit (seconds of the search), seed (of the sampled distances), verbose "
+        "(stage "
         "lines on stderr). Bad input raises rmiq.Error.");
   m.def("check", &checkArrays, py::arg("vertices"), py::arg("faces"),
         py::arg("reference_vertices") = py::none(), py::arg("reference_faces") = py::none(),

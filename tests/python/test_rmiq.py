@@ -85,6 +85,38 @@ class RemeshArrays(unittest.TestCase):
         self.assert_valid_quads(r, 0)
         self.assertAlmostEqual(r.report["size"]["requested_quads"], 400, delta=1)
 
+    def test_torus_with_its_principal_field_has_no_cones(self):
+        V, F = rmiq.example("torus")  # around the z axis
+        c = V[F].mean(axis=1)
+        field = np.stack([-c[:, 1], c[:, 0], np.zeros(len(c))], axis=1)  # along the big circles
+        r = rmiq.remesh(V, F, edge_rel=0.1, field=field)
+        self.assert_valid_quads(r, 0)
+        self.assertEqual(r.report["cones"], 0)
+        # On a torus without cones every quad vertex is regular.
+        self.assertEqual(r.report["quad_mesh"]["irregular_vertices"], 0)
+
+    def test_sizing_per_vertex(self):
+        V, F = rmiq.example("torus")
+        h = 0.1
+        coarse = rmiq.remesh(V, F, sizing=np.full(len(V), h))
+        fine = rmiq.remesh(V, F, sizing=np.full(len(V), h / 2))
+        self.assert_valid_quads(coarse, 0)
+        self.assert_valid_quads(fine, 0)
+        self.assertEqual(coarse.report["energy"], "E3")
+        self.assertGreater(len(fine.faces), 2.5 * len(coarse.faces))
+        with self.assertRaises(rmiq.Error) as ctx:
+            rmiq.remesh(V, F, sizing=np.full(len(V) - 1, h))
+        self.assertEqual(ctx.exception.code, 14)
+
+    def test_feature_edges_are_kept(self):
+        V, F = rmiq.example("torus", 1)
+        # A meridian loop: the mesh edges between vertices of angle 0 around the z axis.
+        on = np.flatnonzero((np.abs(V[:, 1]) < 1e-9) & (V[:, 0] > 0))
+        pairs = [(a, b) for f in F for a, b in zip(f, np.roll(f, -1)) if a in on and b in on]
+        r = rmiq.remesh(V, F, edge_rel=0.1, feature_edges=np.array(pairs))
+        self.assert_valid_quads(r, 0)
+        self.assertGreaterEqual(r.report["feature_edges"], len(on))
+
     def test_disk_with_boundary(self):
         V, F = rmiq.example("disk")
         r = rmiq.remesh(V, F, edge_rel=0.1)
