@@ -361,8 +361,16 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();
     if (!out.mapCheck.valid) out.message += "integer-grid map invalid; ";
-    if (!ex.stats.complete())
+    if (ex.stats.unclosedFaces)
       out.message += std::to_string(ex.stats.unclosedFaces) + " unclosed faces; ";
+    // Closed faces on an edge used twice in one direction or by more than two quads: at folds
+    // of the map, or where a valid map's grid is only a unit or two around a handle, so that
+    // an iso-line closes after two edges (fertility edge-rel 0.05 at scale 1). Extraction drops
+    // them, and the topology check then fails too.
+    if (ex.stats.nonManifoldQuads)
+      out.message += std::to_string(ex.stats.nonManifoldQuads) +
+                     " quads dropped as non-manifold (folds, or a grid too coarse around a handle)"
+                     "; ";
     for (const std::string& r : out.quadCheck.reasons) out.message += r + "; ";
     if (opt.miqp.log)
       opt.miqp.log("attempt " + std::to_string(attempt + 1) + " at scale " +
