@@ -5,3 +5,4 @@ target_link_libraries(rmiq_cli PUBLIC rmiq CLI11::CLI11 nlohmann_json::nlohmann_
 add_executable(rmiq_tool main.cpp)
 set_target_properties(rmiq_tool PROPERTIES OUTPUT_NAME rmiq)
 target_link_libraries(rmiq_tool PRIVATE rmiq_cli rmiq_warnings ${CMAKE_DL_LIBS})
+install(TARGETS rmiq_tool RUNTIME DESTINATION bin)
