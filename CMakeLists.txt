@@ -40,6 +40,13 @@ if(RMIQ_PYTHON)
   find_package(pybind11 CONFIG QUIET)
   if(pybind11_FOUND)
     set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    # Without it, -fPIC lets GCC assume any global function may be interposed at load time, so
+    # it stops inlining them within their own file.
+    include(CheckCXXCompilerFlag)
+    check_cxx_compiler_flag(-fno-semantic-interposition RMIQ_HAVE_NO_SEMANTIC_INTERPOSITION)
+    if(RMIQ_HAVE_NO_SEMANTIC_INTERPOSITION)
+      add_compile_options(-fno-semantic-interposition)
+    endif()
   else()
     message(STATUS "pybind11 not found: no Python module (apt-get install pybind11-dev)")
   endif()
