@@ -121,6 +121,11 @@ struct Result {
   py::array_t<double> vertices;
   py::object faces;
   py::object report;
+  // The integer-grid map M_int (what `--write-map` writes): M_-'s triangles with their
+  // parameter points, one per corner.
+  py::array_t<double> mapVertices;
+  py::array_t<long long> mapFaces;
+  py::array_t<double> mapUv;  // (m, 3, 2): corner i of face f at mapUv[f, i]
 };
 
 Result remeshArrays(const Positions& vertices, const Indices& faces, double edgeRel, double edge,
@@ -183,6 +188,14 @@ Result remeshArrays(const Positions& vertices, const Indices& faces, double edge
   out.vertices = positionsArray(r.quads.positions);
   out.faces = facesObject(r.quads);
   out.report = toPython(j);
+  out.mapVertices = positionsArray(r.integerMap.mesh.positions);
+  out.mapFaces = trianglesArray(r.integerMap.mesh);
+  const auto m = static_cast<py::ssize_t>(r.integerMap.mesh.numFaces());
+  out.mapUv = py::array_t<double>({m, py::ssize_t{3}, py::ssize_t{2}});
+  auto uv = out.mapUv.mutable_unchecked<3>();
+  for (py::ssize_t f = 0; f < m && static_cast<size_t>(3 * m) == r.integerMap.uv.size(); ++f)
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 2; ++k) uv(f, i, k) = r.integerMap.uv[3 * f + i][k];
   return out;
 }
 
@@ -235,6 +248,12 @@ PYBIND11_MODULE(rmiq, m) {
       .def_readonly("vertices", &Result::vertices, "(n, 3) float64, on the input surface")
       .def_readonly("faces", &Result::faces, "(m, 4) int64 when pure quad")
       .def_readonly("report", &Result::report, "The --report JSON of `rmiq remesh`, as a dict")
+      .def_readonly("map_vertices", &Result::mapVertices,
+                    "The integer-grid map's mesh M_- (n, 3) (what --write-map writes)")
+      .def_readonly("map_faces", &Result::mapFaces, "Its triangles (m, 3)")
+      .def_readonly("map_uv", &Result::mapUv,
+                    "(m, 3, 2): the parameter point of corner i of triangle f; integer iso-lines "
+                    "are the quad edges")
       .def("__repr__", [](const Result& r) {
         return std::string("<rmiq.RemeshResult ") + (r.valid ? "valid" : "INVALID") + ", " +
                std::to_string(r.vertices.shape(0)) + " vertices>";

@@ -79,6 +79,20 @@ class RemeshArrays(unittest.TestCase):
         self.assertIn("field", names)
         self.assertIn("check-quads", names)
 
+    def test_integer_grid_map_arrays(self):
+        V, F = rmiq.example("genus3")
+        r = rmiq.remesh(V, F, edge_rel=0.1)
+        self.assert_valid_quads(r, -4)
+        m = len(r.map_faces)
+        self.assertEqual(r.map_uv.shape, (m, 3, 2))
+        self.assertEqual(r.map_faces.max() + 1, len(r.map_vertices))
+        # No triangle of the map is flipped in parameter space.
+        uv = r.map_uv
+        e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+        self.assertGreater((e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]).min(), 0)
+        self.assertEqual(r.report["map"]["flipped"], 0)
+        self.assertTrue(r.report["map"]["valid"])
+
     def test_quads_option_sets_the_size(self):
         V, F = rmiq.example("torus")
         r = rmiq.remesh(V, F, quads=400)
