@@ -10,10 +10,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <chrono>
-#include <cstdio>
 #include <optional>
 
+#include "cli/stage_log.h"
 #include "field/features.h"
 #include "mesh/error.h"
 #include "mesh/examples.h"
@@ -167,21 +166,16 @@ Result remeshArrays(const Positions& vertices, const Indices& faces, double edge
   if (featureAngle) o.features.featureAngleDeg = *featureAngle;
   o.miqp.timeLimit = timeLimit;
   o.seed = seed;
-  std::vector<std::pair<std::string, double>> stages;
-  o.onStage = [&](const std::string& name, double s) {
-    stages.emplace_back(name, s);
-    if (verbose) std::fprintf(stderr, "[rmiq] %-14s %7.3f s\n", name.c_str(), s);
-  };
-  const auto t0 = std::chrono::steady_clock::now();
+  cli::StageLog log(!verbose);  // the command line's stage lines and "stages" list
+  o.onStage = [&log](const std::string& name, double s) { log.record(name, s); };
   remesh::RemeshResult r;
   {
     py::gil_scoped_release unlocked;
     r = remesh::remesh(prepared.mesh, o);
   }
   nlohmann::json j = remesh::toJson(r, prepared.summary);
-  j["stages"] = nlohmann::json::array();
-  for (const auto& [name, s] : stages) j["stages"].push_back({{"name", name}, {"seconds", s}});
-  j["total_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  j["stages"] = log.json();
+  j["total_seconds"] = log.totalSeconds();
   Result out;
   out.valid = r.valid;
   out.message = r.message;
@@ -190,10 +184,11 @@ Result remeshArrays(const Positions& vertices, const Indices& faces, double edge
   out.report = toPython(j);
   out.mapVertices = positionsArray(r.integerMap.mesh.positions);
   out.mapFaces = trianglesArray(r.integerMap.mesh);
-  const auto m = static_cast<py::ssize_t>(r.integerMap.mesh.numFaces());
+  // No map (the search found none): no rows, rather than rows of uninitialised values.
+  const auto m = static_cast<py::ssize_t>(r.integerMap.uv.size() / 3);
   out.mapUv = py::array_t<double>({m, py::ssize_t{3}, py::ssize_t{2}});
   auto uv = out.mapUv.mutable_unchecked<3>();
-  for (py::ssize_t f = 0; f < m && static_cast<size_t>(3 * m) == r.integerMap.uv.size(); ++f)
+  for (py::ssize_t f = 0; f < m; ++f)
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 2; ++k) uv(f, i, k) = r.integerMap.uv[3 * f + i][k];
   return out;
