@@ -37,13 +37,16 @@ struct CrossFieldOptions {
   // surface at edge-rel 0.01 until a 2x finer grid (42534 quads instead of 10172).
   double inverseIterationTol = 1e-5;
   // A closed surface without constraints: LOBPCG (field/smallest_eigenvector.h) instead of
-  // inverse iteration, with the same limit and stopping rule (solves with A). Off: it
-  // converges in far fewer solves (botijo 11 instead of the limit of 30, field 0.82 -> 0.65 s;
-  // igea 14 -> 8) to the actual smoothest field (botijo: energy 0.44% lower), but with that
-  // field Input_wheel failed at edge-rel 0.05, 0.1 and 0.2 (its untangling left 1-3 folded
-  // quads at every finer attempt; valid with inverse iteration), and the sweep's other
-  // results moved both ways (rocker-arm 30 -> 24 irregular vertices, botijo 68 -> 72).
-  bool lobpcg = false;
+  // inverse iteration, with the same limit and stopping rule (solves with A). It converges in
+  // far fewer solves (botijo 11 instead of the limit of 30: field 1.03-1.30 -> 0.76-0.88 s;
+  // igea 14 -> 8) to the actual smoothest field (botijo: energy 0.44% lower). Sweep of the 13
+  // shared meshes x 6 sizes against inverse iteration: 78 of 78 valid either way; 6% fewer
+  // quads (geometric mean over the 72 runs outside Input_wheel, 10% at edge-rel 0.1, 0.2 and
+  // --layout: closer to the requested size), moving both ways (deckel 0.1 2996 -> 805,
+  // fertility 0.05 1386 -> 411; botijo 0.2 234 -> 444, rolling_stage --layout 358 -> 1357);
+  // irregular vertices rocker-arm 30 -> 24, botijo 68 -> 72. (With an earlier pipeline
+  // Input_wheel failed at three sizes with this field; now it verifies at all six.)
+  bool lobpcg = true;
   bool useCholmod = true;                 // CHOLMOD supernodal factorization when built with it
   solver::SplitCholeskyOptions cholesky;  // its two-way split on two threads for large meshes
 };
