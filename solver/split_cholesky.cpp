@@ -142,38 +142,47 @@ struct SplitCholesky<Scalar>::Impl {
     std::vector<int> local(static_cast<size_t>(n), -1);
     for (int l = 0; l < part.size(); ++l) local[static_cast<size_t>(part.global[l])] = l;
     struct Entry {
-      int row, col;
-      Index source;
+      int row;
       char conj;
+      Index source;
     };
-    std::vector<Entry> entries;
-    for (Index c = 0; c < A.outerSize(); ++c) {
-      const int lc = local[static_cast<size_t>(c)];
-      if (lc < 0) continue;
-      for (Index p = A.outerIndexPtr()[c]; p < A.outerIndexPtr()[c + 1]; ++p) {
-        const Index r = A.innerIndexPtr()[p];
-        const int lr = local[static_cast<size_t>(r)];
-        if (r < c || lr < 0) continue;
-        if (lr >= lc)
-          entries.push_back({lr, lc, p, 0});
-        else
-          entries.push_back({lc, lr, p, 1});
+    // Bucketed by column (a counting sort), then each column sorted by row: the order of one
+    // sort by (column, row), without sorting all entries (the keys are distinct).
+    auto forEachEntry = [&](auto&& visit) {
+      for (Index c = 0; c < A.outerSize(); ++c) {
+        const int lc = local[static_cast<size_t>(c)];
+        if (lc < 0) continue;
+        for (Index p = A.outerIndexPtr()[c]; p < A.outerIndexPtr()[c + 1]; ++p) {
+          const Index r = A.innerIndexPtr()[p];
+          const int lr = local[static_cast<size_t>(r)];
+          if (r < c || lr < 0) continue;
+          if (lr >= lc)
+            visit(lc, Entry{lr, 0, p});
+          else
+            visit(lr, Entry{lc, 1, p});
+        }
       }
-    }
-    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-      return a.col != b.col ? a.col < b.col : a.row < b.row;
-    });
-    part.colPtr.assign(part.global.size() + 1, 0);
+    };
+    const size_t cols = part.global.size();
+    part.colPtr.assign(cols + 1, 0);
+    forEachEntry([&](int col, const Entry&) { ++part.colPtr[static_cast<size_t>(col) + 1]; });
+    for (size_t c = 0; c < cols; ++c) part.colPtr[c + 1] += part.colPtr[c];
+    std::vector<Entry> entries(static_cast<size_t>(part.colPtr[cols]));
+    std::vector<int> next(part.colPtr.begin(), part.colPtr.end() - 1);
+    forEachEntry([&](int col, const Entry& e) { entries[static_cast<size_t>(next[col]++)] = e; });
     part.rowIdx.resize(entries.size());
     part.source.resize(entries.size());
     part.conjugate.resize(entries.size());
+    for (size_t c = 0; c < cols; ++c) {
+      const auto first = entries.begin() + part.colPtr[c],
+                 last = entries.begin() + part.colPtr[c + 1];
+      std::sort(first, last, [](const Entry& a, const Entry& b) { return a.row < b.row; });
+    }
     for (size_t e = 0; e < entries.size(); ++e) {
-      ++part.colPtr[static_cast<size_t>(entries[e].col) + 1];
       part.rowIdx[e] = entries[e].row;
       part.source[e] = entries[e].source;
       part.conjugate[e] = entries[e].conj;
     }
-    for (size_t c = 0; c < part.global.size(); ++c) part.colPtr[c + 1] += part.colPtr[c];
   }
 
   // Orders and analyses one part; with a separator it must end up last in the factor.
