@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <thread>
 
+#include "mesh/two_threads.h"
 #include "solver/active_set.h"
 #include "solver/cholesky.h"
 #include "solver/dense_cholesky.h"
@@ -162,6 +164,27 @@ SparseMatrix principalSubmatrix(const SparseMatrix& Q, const std::vector<Index>&
 
 }  // namespace
 
+// Large products compute the left and the right half of the columns on two threads: Eigen's
+// sparse products evaluate every column of a result on its own (the same products, added in
+// the same order), so the halves joined are bit for bit the one product (botijo's relaxed
+// stage: 82k columns, 0.15 s on one thread).
+SparseMatrix reducedHessian(const SparseMatrix& Tt, const SparseMatrix& Q, const SparseMatrix& T,
+                            Index minTwoThreadNonZeros) {
+  if (Q.nonZeros() < minTwoThreadNonZeros || T.cols() < 2 ||
+      std::thread::hardware_concurrency() < 2)
+    return SparseMatrix((Tt * Q * T).pruned());
+  const Index half = Q.cols() / 2;
+  const SparseMatrix Q1 = Q.leftCols(half), Q2 = Q.rightCols(Q.cols() - half);
+  SparseMatrix A1, A2;  // the columns of Tt Q
+  onTwoThreads([&] { A1 = Tt * Q1; }, [&] { A2 = Tt * Q2; });
+  const SparseMatrix A = hcat(A1, A2);
+  const Index mid = T.cols() / 2;
+  const SparseMatrix T1 = T.leftCols(mid), T2 = T.rightCols(T.cols() - mid);
+  SparseMatrix H1, H2;
+  onTwoThreads([&] { H1 = (A * T1).pruned(); }, [&] { H2 = (A * T2).pruned(); });
+  return hcat(H1, H2);
+}
+
 QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -174,7 +197,7 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
   const SparseMatrix Tt = m.sub.T.transpose();
   // Fixed variables (branch-and-bound nodes): H is Q without their rows and columns.
   const std::optional<std::vector<Index>> kept = selectedColumns(m.sub.T);
-  m.H = kept ? principalSubmatrix(p.Q, *kept) : SparseMatrix((Tt * p.Q * m.sub.T).pruned());
+  m.H = kept ? principalSubmatrix(p.Q, *kept) : reducedHessian(Tt, p.Q, m.sub.T);
   m.h = Tt * (p.c + p.Q * m.sub.x0);
   if (m.H.rows() == 0) {  // the equalities determine everything
     m.factored = true;

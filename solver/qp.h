@@ -93,4 +93,9 @@ class QpSession {
 // Objective value 1/2 x^T Q x + c^T x.
 double objective(const QuadraticProblem& problem, const Vector& x);
 
+// The reduced Hessian T' Q T (Tt = T'), without exact zeros; from `minTwoThreadNonZeros`
+// entries of Q on two threads, bit-identical to one.
+SparseMatrix reducedHessian(const SparseMatrix& Tt, const SparseMatrix& Q, const SparseMatrix& T,
+                            Index minTwoThreadNonZeros = 200000);
+
 }  // namespace rmiq::solver

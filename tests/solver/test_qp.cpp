@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <limits>
 #include <random>
 
 #include "solver/elimination.h"
@@ -54,6 +55,49 @@ TEST(Elimination, ChainsRedundancyAndContradiction) {
   EXPECT_DOUBLE_EQ(x[0], x[1] + 2);
   const std::vector<LinearRow> bad = {{{{0, 1}}, 1}, {{{0, 1}}, 2}};
   EXPECT_FALSE(eliminateEqualities(1, bad).consistent);
+}
+
+// The two-thread reduced Hessian is the one-thread product bit for bit (the relaxed stage's
+// results depend on its last bits). A mesh-like Q (a band with random weights, some entries
+// cancelling to exact zeros) and a T like the elimination's: a selection with a sign or a
+// second term per row.
+TEST(ReducedHessian, TwoThreadsEqualOneThreadBitForBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> w(0.1, 2.0);
+  const Index n = 30000, m = 20000;
+  std::vector<Eigen::Triplet<double>> q, t;
+  for (Index i = 0; i < n; ++i) {
+    double diag = 0;
+    for (Index d : {1, 2, 7, 173}) {
+      if (i + d >= n) continue;
+      const double v = -w(rng);
+      q.emplace_back(i, i + d, v), q.emplace_back(i + d, i, v);
+      diag -= v;
+    }
+    q.emplace_back(i, i, diag + 1e-3);
+    const Index c = static_cast<Index>(rng() % m);
+    t.emplace_back(i, c, rng() % 2 ? 1.0 : -1.0);
+    if (rng() % 3 == 0) t.emplace_back(i, (c + 1 + rng() % 50) % m, 0.5);
+  }
+  SparseMatrix Q(n, n), T(n, m);
+  Q.setFromTriplets(q.begin(), q.end());
+  T.setFromTriplets(t.begin(), t.end());
+  const SparseMatrix Tt = T.transpose();
+  ASSERT_GE(Q.nonZeros(), 200000);
+  const SparseMatrix one = reducedHessian(Tt, Q, T, std::numeric_limits<Index>::max());
+  const SparseMatrix two = reducedHessian(Tt, Q, T, 1);
+  ASSERT_EQ(one.nonZeros(), two.nonZeros());
+  ASSERT_EQ(one.outerSize(), two.outerSize());
+  for (Index j = 0; j <= one.outerSize(); ++j)
+    ASSERT_EQ(one.outerIndexPtr()[j], two.outerIndexPtr()[j]);
+  for (Index k = 0; k < one.nonZeros(); ++k) {
+    ASSERT_EQ(one.innerIndexPtr()[k], two.innerIndexPtr()[k]);
+    ASSERT_EQ(one.valuePtr()[k], two.valuePtr()[k]);  // exactly
+  }
+  // and it is T' Q T
+  const Eigen::MatrixXd probe = Eigen::MatrixXd::Random(m, 2);
+  const Eigen::MatrixXd expected = Tt * (Q * (T * probe));
+  EXPECT_LT((two * probe - expected).norm(), 1e-9 * expected.norm());
 }
 
 TEST(Qp, EqualityConstrained) {
