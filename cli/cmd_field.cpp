@@ -31,11 +31,13 @@ Runner addFieldCommand(CLI::App& app) {
   args->front.features.minSharpComponentEdges = 1;  // `field` shows every sharp edge by default
   CLI::App* sub = app.add_subcommand(
       "field", "Stages 1-2: features, smoothest cross field, cones, cut graph and chart layout");
-  sub->add_option("input", args->input, "Triangle mesh (.obj .off .ply .stl); OBJ `l` lines are feature edges")
+  sub->add_option("input", args->input,
+                  "Triangle mesh (.obj .off .ply .stl); OBJ `l` lines are feature edges")
       ->required();
   sub->add_option("-o,--output", args->output, "Write the cross field (one direction per face)");
   sub->add_option("--cones", args->cones, "Write the cones: vertex index valence");
-  sub->add_option("--view", args->view, "Write an OBJ with the mesh, crosses and cut graph as line elements");
+  sub->add_option("--view", args->view,
+                  "Write an OBJ with the mesh, crosses and cut graph as line elements");
   addFieldStageOptions(*sub, args->front);
   addReportFlags(*sub, args->json, args->report, args->quiet);
   return [args] {
@@ -55,8 +57,10 @@ Runner addFieldCommand(CLI::App& app) {
     std::map<int, int> byValence;
     Index boundaryCones = 0;
     for (const auto& c : sing.cones) {
-      if (c.boundary) ++boundaryCones;
-      else ++byValence[c.valence];
+      if (c.boundary)
+        ++boundaryCones;
+      else
+        ++byValence[c.valence];
     }
     nlohmann::json valences = nlohmann::json::object();
     for (auto [v, n] : byValence) valences[std::to_string(v)] = n;
@@ -68,6 +72,7 @@ Runner addFieldCommand(CLI::App& app) {
                         {"field",
                          {{"solver", cross.solver},
                           {"inverse_iterations", cross.inverseIterations},
+                          {"eigen_method", cross.eigenMethod},
                           {"feature_edges", features.edges.size()},
                           {"sharp_edges", features.sharpEdges},
                           {"boundary_edges", features.boundaryEdges},
@@ -92,19 +97,27 @@ Runner addFieldCommand(CLI::App& app) {
     std::printf("%s: %d vertices, %d triangles, euler characteristic %ld\n", args->input.c_str(),
                 mesh.numVertices(), mesh.numFaces(), sing.eulerCharacteristic);
     std::printf("  features: %zu edges (%d boundary, %d sharp, %d given), %zu feature vertices\n",
-                features.edges.size(), features.boundaryEdges, features.sharpEdges, features.userEdges,
-                sing.featureVertices.size());
+                features.edges.size(), features.boundaryEdges, features.sharpEdges,
+                features.userEdges, sing.featureVertices.size());
     if (!sing.emptyFeatureSectors.empty())
-      std::printf("  warning: %zu feature vertices with a sector too narrow for a quad (first: vertex %d)\n",
-                  sing.emptyFeatureSectors.size(), sing.emptyFeatureSectors.front());
-    std::printf("  field: %s%s\n", cross.solver.c_str(),
-                cross.inverseIterations ? (", " + std::to_string(cross.inverseIterations) + " inverse iterations").c_str()
-                                        : "");
-    std::printf("  cones: %zu (%d on the boundary), index sum %s = euler characteristic; interior valences:",
-                sing.cones.size(), boundaryCones, field::quarterFraction(static_cast<int>(sing.quarterSum)).c_str());
+      std::printf(
+          "  warning: %zu feature vertices with a sector too narrow for a quad (first: vertex "
+          "%d)\n",
+          sing.emptyFeatureSectors.size(), sing.emptyFeatureSectors.front());
+    const std::string solves =
+        cross.inverseIterations == 0 ? ""
+        : cross.eigenMethod == "lobpcg"
+            ? ", " + std::to_string(cross.inverseIterations) + " LOBPCG iterations"
+            : ", " + std::to_string(cross.inverseIterations) + " inverse iterations";
+    std::printf("  field: %s%s\n", cross.solver.c_str(), solves.c_str());
+    std::printf(
+        "  cones: %zu (%d on the boundary), index sum %s = euler characteristic; interior "
+        "valences:",
+        sing.cones.size(), boundaryCones,
+        field::quarterFraction(static_cast<int>(sing.quarterSum)).c_str());
     for (auto [v, n] : byValence) std::printf(" %d:%d", v, n);
-    std::printf("\n  cut graph: %d interior edges in %zu arcs, %d wedges (cut mesh is a disk)\n", layout.cutEdges,
-                layout.arcs.size(), layout.numWedges());
+    std::printf("\n  cut graph: %d interior edges in %zu arcs, %d wedges (cut mesh is a disk)\n",
+                layout.cutEdges, layout.arcs.size(), layout.numWedges());
     return 0;
   };
 }

@@ -300,7 +300,9 @@ CrossField computeCrossField(const TriMesh& mesh, const Connectivity& conn,
             Afull, sys.mass.real(), [&](const CVec& r) { return CVec(solver.solve(r)); }, y, eo);
         x = ev.z;
         out.inverseIterations = ev.iterations;
+        out.eigenMethod = "lobpcg";
       } else {
+        out.eigenMethod = "inverse-iteration";
         double lambda = rayleigh(y);
         for (int it = 0; it < options.maxInverseIterations; ++it) {
           CVec rhs = sys.b;

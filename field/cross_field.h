@@ -54,7 +54,8 @@ struct CrossFieldOptions {
 struct CrossField {
   std::vector<double> angle;      // per face: one direction of the cross, in the face frame
   std::vector<char> constrained;  // per face: 1 if hard-constrained to a feature edge
-  int inverseIterations = 0;      // done for unconstrained components (0 if none)
+  int inverseIterations = 0;      // solves for unconstrained components (0 if none)
+  std::string eigenMethod;        // of those: "lobpcg" or "inverse-iteration" (empty if none)
   std::string solver;             // "cholmod-supernodal", "simplicial-ldlt", "user", ...
 };
 

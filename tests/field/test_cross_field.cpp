@@ -327,11 +327,14 @@ TEST(CrossField, UnconstrainedTorusFieldIsSmooth) {
   const FeatureGraph g = detectFeatures(m, conn, fo);
   const CrossField f = computeCrossField(m, conn, g);
   EXPECT_GT(f.inverseIterations, 0);
+  EXPECT_EQ(f.eigenMethod, "lobpcg");  // the default on a closed surface without constraints
   const Singularities s = computeMatchingsAndCones(m, conn, g, f);
   EXPECT_EQ(s.quarterSum, 0);
   // The smoothest field of this fat torus is not cone-free (Knoeppel et al. observe the same):
   // the cones come in +-1/4 pairs; more iterations do not change them.
+  // LOBPCG's cones are those of inverse iteration run to convergence.
   CrossFieldOptions more;
+  more.lobpcg = false;
   more.maxInverseIterations = 300;
   const Singularities s2 =
       computeMatchingsAndCones(m, conn, g, computeCrossField(m, conn, g, more));
