@@ -10,9 +10,11 @@
 // (primal over dual edge length). Faces at a feature or boundary edge are hard-constrained
 // to the edge direction (z fixed), the rest solves the SPD system A_FF z_F = -A_FC z_C once.
 // A connected component without any constraint takes the smoothest field, the eigenvector of
-// the smallest eigenvalue of A z = lambda M z (M = face areas), by inverse iteration on the
-// same factorization. Optionally a soft term  s * sum_f (A_f / mean A) |z_f - q_f|^2  pulls
-// the field towards principal curvature directions (q_f = e^{4 i psi_f} times a confidence
+// the smallest eigenvalue of A z = lambda M z (M = face areas), with solves by the same
+// factorization: LOBPCG when no face of the mesh is constrained (a closed surface without
+// features, CrossFieldOptions::lobpcg), else inverse iteration.
+// Optionally a soft term  s * sum_f (A_f / mean A) |z_f - q_f|^2  pulls the field towards
+// principal curvature directions (q_f = e^{4 i psi_f} times a confidence
 // min(1, |k1-k2| / rms|k1-k2|) from a once-smoothed per-face shape operator; Knoeppel Sec. 6
 // "alignment"). No integer rounding is involved, and the result is deterministic.
 #pragma once

@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
     const field::ChartLayout L = field::buildCutGraph(mesh, conn, g, s);
     const auto t4 = Clock::now();
     times.push_back(sec(t0, t4));
-    std::printf("run %d: %.3f s (features %.3f, field %.3f [%s, %d inverse iterations], cones %.3f, cut %.3f); "
+    std::printf("run %d: %.3f s (features %.3f, field %.3f [%s, %d solves, %s], cones %.3f, cut %.3f); "
                 "%zu feature edges, %zu feature vertices, %zu cones, %zu arcs\n",
-                r + 1, sec(t0, t4), sec(t0, t1), sec(t1, t2), f.solver.c_str(), f.inverseIterations, sec(t2, t3),
+                r + 1, sec(t0, t4), sec(t0, t1), sec(t1, t2), f.solver.c_str(), f.inverseIterations,
+                f.eigenMethod.empty() ? "no eigenproblem" : f.eigenMethod.c_str(), sec(t2, t3),
                 sec(t3, t4), g.edges.size(), s.featureVertices.size(), s.cones.size(), L.arcs.size());
   }
   std::sort(times.begin(), times.end());
