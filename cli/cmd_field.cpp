@@ -104,11 +104,11 @@ Runner addFieldCommand(CLI::App& app) {
           "  warning: %zu feature vertices with a sector too narrow for a quad (first: vertex "
           "%d)\n",
           sing.emptyFeatureSectors.size(), sing.emptyFeatureSectors.front());
-    const std::string solves =
-        cross.inverseIterations == 0 ? ""
-        : cross.eigenMethod == "lobpcg"
-            ? ", " + std::to_string(cross.inverseIterations) + " LOBPCG iterations"
-            : ", " + std::to_string(cross.inverseIterations) + " inverse iterations";
+    const std::string solves = cross.inverseIterations == 0
+                                   ? ""
+                                   : ", " + std::to_string(cross.inverseIterations) +
+                                         (cross.eigenMethod == "lobpcg" ? " LOBPCG" : " inverse") +
+                                         " iterations";
     std::printf("  field: %s%s\n", cross.solver.c_str(), solves.c_str());
     std::printf(
         "  cones: %zu (%d on the boundary), index sum %s = euler characteristic; interior "
