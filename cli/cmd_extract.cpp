@@ -40,6 +40,8 @@ nlohmann::json toJson(const extract::ExtractStats& s) {
           {"unclosed_faces", s.unclosedFaces},
           {"duplicate_quads", s.duplicateQuads},
           {"non_manifold_quads", s.nonManifoldQuads},
+          {"doubled_edge_pairs", s.doubledEdgePairs},
+          {"sheet_quads", s.sheetQuads},
           {"merged_grid_points", s.mergedGridPoints},
           {"fold_flaps", s.foldFlaps},
           {"closed_fold_groups", s.closedFoldGroups},
@@ -70,6 +72,9 @@ Runner addExtractCommand(CLI::App& app) {
   sub->add_option("--cone-copy-weight", args->options.coneCopyWeight,
                   "Place a merged grid point with one copy C on a cone at (1-w) F + w C (QEx's references: 0.4)")
       ->capture_default_str();
+  sub->add_flag("!--no-sheets", args->options.splitDoubleEdges,
+                "Drop the 4 quads of two grid points joined by two edges instead of splitting a "
+                "sheet of quads through one of the edges");
   sub->add_flag("--strict", args->strict, "Exit with code 10 (invalid) when some faces could not be closed");
   sub->add_flag("-q,--quiet", args->quiet, "No stage lines on stderr");
   return [args] {
@@ -92,6 +97,13 @@ Runner addExtractCommand(CLI::App& app) {
                     s.unclosed[0].position.x(), s.unclosed[0].position.y(), s.unclosed[0].position.z());
       std::printf("\n");
     }
+    if (s.doubledEdgePairs > 0)
+      std::printf("%d grid point pairs joined by two edges (a grid 2 units around a handle): %s\n",
+                  s.doubledEdgePairs,
+                  s.sheetQuads > 0 ? ("a sheet of " + std::to_string(s.sheetQuads) +
+                                      " quads splits them (--no-sheets: drop their quads)")
+                                         .c_str()
+                                   : "their quads are dropped");
     if (s.mergedGridPoints > 0)
       std::printf("note: %d grid point copies inside fold-overs merged\n", s.mergedGridPoints);
     if (!args->report.empty()) {

@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include "mesh/union_find.h"
 #include "extract/extract.h"
+#include "mesh/union_find.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 
 #include "extract/cells.h"
 #include "extract/fold_holes.h"
+#include "extract/grid_loops.h"
+#include "extract/quad_squares.h"
 #include "mesh/connectivity.h"
 #include "mesh/error.h"
 #include "mesh/predicates.h"
@@ -30,17 +33,18 @@ struct CornerCandidate {
   }
 };
 
-
 // How trustworthy a grid point's copy is when several copies of one grid point
 // (inside a fold-over) are merged: one lying only in positively oriented triangles wins.
 bool inPositiveRegion(const GridPoints& gp, Index g, const Connectivity& conn,
                       const std::vector<int>& orientation) {
   const Index x = gp.element(g);
   switch (gp.kind(g)) {
-    case GridPointKind::Face: return orientation[x] > 0;
+    case GridPointKind::Face:
+      return orientation[x] > 0;
     case GridPointKind::Edge: {
       const Index h = conn.edgeHalfedge(x), o = conn.opposite(h);
-      return orientation[Connectivity::face(h)] > 0 && (o == kInvalid || orientation[Connectivity::face(o)] > 0);
+      return orientation[Connectivity::face(h)] > 0 &&
+             (o == kInvalid || orientation[Connectivity::face(o)] > 0);
     }
     case GridPointKind::Vertex: {
       bool ok = true;
@@ -157,21 +161,25 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
       continue;
     }
     const long times = std::lround(coverage[root]);
-    if (times == 0) kind[root] = Kind::Flap, ++st.foldFlaps;
-    else if (times == 1 && found == 4) kind[root] = Kind::Quad;
+    if (times == 0)
+      kind[root] = Kind::Flap, ++st.foldFlaps;
+    else if (times == 1 && found == 4)
+      kind[root] = Kind::Quad;
   }
   // Several copies of one grid point at one corner (a fold-over): they are one vertex.
   UnionFind same(gp.size());
   for (Index root : roots) {
     if (kind[root] == Kind::Unclosed) continue;
     for (Index i = candStart[root] + 1; i < candStart[root + 1]; ++i)
-      if (cand[i].corner == cand[i - 1].corner) st.mergedGridPoints += same.unite(cand[i - 1].point, cand[i].point);
+      if (cand[i].corner == cand[i - 1].corner)
+        st.mergedGridPoints += same.unite(cand[i - 1].point, cand[i].point);
   }
   // Representative of each merged group: a copy inside positively oriented triangles if any.
   std::vector<Index> representative(gp.size(), kInvalid);
   for (Index g = 0; g < gp.size(); ++g) {
     Index& rep = representative[same.find(g)];
-    if (rep == kInvalid || (!inPositiveRegion(gp, rep, conn, orientation) && inPositiveRegion(gp, g, conn, orientation)))
+    if (rep == kInvalid || (!inPositiveRegion(gp, rep, conn, orientation) &&
+                            inPositiveRegion(gp, g, conn, orientation)))
       rep = g;
   }
 
@@ -192,6 +200,7 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
   std::vector<Index> outIndex(gp.size(), kInvalid);
   std::vector<std::array<Index, 4>> quads;
   std::vector<Index> pending;  // open faces not closed on their own (see fold_holes.h)
+  std::vector<std::pair<std::array<Index, 4>, Index>> quadRoot;  // emitted quad -> its open face
   for (Index root : roots) {
     if (kind[root] == Kind::Flap) continue;
     if (kind[root] == Kind::Unclosed) {
@@ -209,6 +218,7 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
       continue;
     }
     quads.push_back(q);
+    quadRoot.push_back({q, root});
   }
   // Duplicates (one quad split into two open faces by an unbridged degeneracy).
   {
@@ -229,33 +239,77 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
   }
 
   // Quads that would make the output non-manifold (an edge used twice in one
-  // direction, or by more than two quads: overlapping faces at a fold-over) are dropped.
+  // direction, or by more than two quads: overlapping faces at a fold-over) are dropped,
+  // except the 4 quads of a vertex pair joined by two edges (2 quads in each direction):
+  // those are set aside for splitDoubleEdges below.
+  std::vector<std::array<Index, 4>> doubledQuads;
+  // Per pair {a, b}: its two quads with a -> b and their side there, one on each strip along
+  // the loop of the two edges.
+  using DoubledSides = std::array<std::pair<std::array<Index, 4>, int>, 2>;
+  std::vector<DoubledSides> doubledSides;
   {
     std::vector<std::pair<std::uint64_t, Index>> directed, undirected;
-    auto key = [](Index a, Index b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    auto key = [](Index a, Index b) {
+      return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+    };
     for (Index i = 0; i < Index(quads.size()); ++i)
       for (int k = 0; k < 4; ++k) {
         const Index a = quads[i][k], b = quads[i][(k + 1) % 4];
         directed.push_back({key(a, b), i});
         undirected.push_back({key(std::min(a, b), std::max(a, b)), i});
       }
-    std::vector<bool> drop(quads.size(), false);
-    auto mark = [&](std::vector<std::pair<std::uint64_t, Index>>& v, size_t limit) {
-      std::sort(v.begin(), v.end());
+    std::sort(directed.begin(), directed.end());
+    std::sort(undirected.begin(), undirected.end());
+    // Groups of equal keys: calls fn(first, end) for each.
+    auto forEachGroup = [](const std::vector<std::pair<std::uint64_t, Index>>& v, auto&& fn) {
       for (size_t i = 0; i < v.size();) {
         size_t j = i;
         while (j < v.size() && v[j].first == v[i].first) ++j;
-        if (j - i > limit)
-          for (size_t k = i; k < j; ++k) drop[v[k].second] = true;
+        fn(i, j);
         i = j;
       }
     };
-    mark(directed, 1);
-    mark(undirected, 2);
+    std::vector<std::uint64_t> doubledKeys;  // undirected keys of 4 quads, 2 per direction
+    forEachGroup(undirected, [&](size_t i, size_t j) {
+      if (j - i != 4) return;
+      const Index a = Index(undirected[i].first >> 32),
+                  b = Index(std::uint32_t(undirected[i].first));
+      int forward = 0;
+      DoubledSides sides;  // the two quads with a -> b and their sides there
+      for (size_t k = i; k < j; ++k) {
+        const auto& q = quads[undirected[k].second];
+        for (int c = 0; c < 4; ++c)
+          if (q[c] == a && q[(c + 1) % 4] == b && forward < 2) sides[forward++] = {q, c};
+      }
+      if (forward != 2) return;
+      doubledKeys.push_back(undirected[i].first);
+      doubledSides.push_back(sides);
+    });
+    auto isDoubled = [&](std::uint64_t undirectedKey) {
+      return std::binary_search(doubledKeys.begin(), doubledKeys.end(), undirectedKey);
+    };
+    auto undirectedOf = [&](std::uint64_t k) {
+      const Index a = Index(k >> 32), b = Index(std::uint32_t(k));
+      return key(std::min(a, b), std::max(a, b));
+    };
+    std::vector<bool> drop(quads.size(), false), doubled(quads.size(), false);
+    forEachGroup(directed, [&](size_t i, size_t j) {
+      const bool d = isDoubled(undirectedOf(directed[i].first));
+      if (j - i > 1)
+        for (size_t k = i; k < j; ++k) (d ? doubled : drop)[directed[k].second] = true;
+    });
+    forEachGroup(undirected, [&](size_t i, size_t j) {
+      if (j - i > 2 && !isDoubled(undirected[i].first))
+        for (size_t k = i; k < j; ++k) drop[undirected[k].second] = true;
+    });
     Index w = 0;
     for (Index i = 0; i < Index(quads.size()); ++i) {
       if (drop[i]) {
         ++st.nonManifoldQuads;
+        continue;
+      }
+      if (doubled[i]) {
+        doubledQuads.push_back(quads[i]);
         continue;
       }
       quads[w++] = quads[i];
@@ -317,15 +371,56 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
       if (!done[root]) report(root, cornersOf(root));
   }
 
+  // Vertex pairs joined by two edges: the loops of their grid lines (for the search to
+  // lengthen, grid_loops.h), and a sheet of quads through one of the two edges (double_edges.h).
+  std::vector<SurfacePoint> sheetPoints;  // grid point ids gp.size() + i
+  if (!doubledQuads.empty()) {
+    QuadSquares squares(cells, uf, sm, orientation, std::move(quadRoot));
+    for (const DoubledSides& sides : doubledSides) {
+      std::optional<GridLoop> loop;
+      // The straight line along either strip (a cone at a or b bends a strip; a mesh vertex on
+      // the line leaves it undecided, and other offsets follow).
+      for (const auto& [quad, k] : sides)
+        for (const auto& [along, across] :
+             {std::pair{0.375, 0.5}, {0.375, 0.4375}, {0.3125, 0.5625}}) {
+          if (loop) break;
+          std::array<double, 4> w{};
+          w[k] = 1 - along - across, w[(k + 1) & 3] = along, w[(k + 3) & 3] = across;
+          const std::optional<QuadSquares::Chart> chart = squares.find(quad, w, true);
+          if (!chart) continue;
+          const Vec2 step = chart->corners[(k + 1) & 3] - chart->corners[k];
+          loop = traceGridLoop(conn, sm, chart->face, chart->point, step, 2);
+        }
+      if (loop) result.doubledEdgeLoops.push_back(std::move(*loop));
+    }
+    std::vector<std::array<Index, 4>> all = quads;
+    all.insert(all.end(), doubledQuads.begin(), doubledQuads.end());
+    DoubleEdgeSplit split = options.splitDoubleEdges
+                                ? splitDoubleEdges(all, gp.size(),
+                                                   [&](Index q, const std::array<double, 4>& w) {
+                                                     return squares.locate(all[q], w);
+                                                   })
+                                : DoubleEdgeSplit{};
+    st.doubledEdgePairs = Index(doubledSides.size());
+    if (split.ok) {
+      quads = std::move(split.quads);
+      sheetPoints = std::move(split.newPoints);
+      st.sheetQuads = split.addedQuads;
+    } else {
+      st.nonManifoldQuads += Index(doubledQuads.size());
+    }
+  }
+
   // 5. Output: used grid points in grid point order, positions on the input triangles.
+  outIndex.resize(gp.size() + sheetPoints.size(), kInvalid);
   for (const auto& q : quads)
     for (Index g : q) outIndex[g] = 0;
-  auto pointOf = [&](Index g) {
-    const SurfacePoint& loc = gp.location(g);
+  auto pointAt = [&](const SurfacePoint& loc) {
     const auto& t = mesh.faces[loc.face];
     return Vec3(loc.bary[0] * mesh.positions[t[0]] + loc.bary[1] * mesh.positions[t[1]] +
                 loc.bary[2] * mesh.positions[t[2]]);
   };
+  auto pointOf = [&](Index g) { return pointAt(gp.location(g)); };
   // Optional QEx-compatible placement of a merged grid point with one copy on a cone.
   std::vector<Index> coneCopy(gp.size(), kInvalid);  // per class root: the copy on a cone vertex
   std::vector<int> coneCopies(gp.size(), 0);
@@ -354,7 +449,13 @@ ExtractResult extractQuadMesh(const ParamMesh& map, const ExtractOptions& option
     out.positions.push_back(p);
     result.vertexLocation.push_back(gp.location(g));
   }
-  for (const auto& q : quads) out.addFace({outIndex[q[0]], outIndex[q[1]], outIndex[q[2]], outIndex[q[3]]});
+  for (size_t i = 0; i < sheetPoints.size(); ++i) {  // all used (the split's own vertices)
+    outIndex[gp.size() + Index(i)] = out.numVertices();
+    out.positions.push_back(pointAt(sheetPoints[i]));
+    result.vertexLocation.push_back(sheetPoints[i]);
+  }
+  for (const auto& q : quads)
+    out.addFace({outIndex[q[0]], outIndex[q[1]], outIndex[q[2]], outIndex[q[3]]});
   st.quads = out.numFaces();
   return result;
 }

@@ -94,6 +94,37 @@ std::vector<Separator> separatorConstraints(const GridProblem& g, const solver::
   return out;
 }
 
+std::optional<solver::LinearRow> gridLoopRow(const GridProblem& g, const solver::Vector& x,
+                                             Index corner, const std::vector<Index>& crossed,
+                                             double minUnits, std::string* key) {
+  const LinearVec2 around = g.pathExpression(corner, crossed);
+  const Index w = g.cornerWedge[corner];
+  // The position after the loop minus before: a translation when the corner's own variables
+  // cancel (no rotation along the loop).
+  solver::LinearRow period[2] = {around.u, around.v};
+  period[0].terms.emplace_back(g.u(w), -1.0);
+  period[1].terms.emplace_back(g.v(w), -1.0);
+  for (solver::LinearRow& row : period) {
+    std::map<Index, double> sum;
+    for (auto [k, a] : row.terms) sum[k] += a;
+    row.terms.clear();
+    for (auto [k, a] : sum)
+      if (a != 0) {
+        if (k < 2 * g.numWedges) return std::nullopt;  // a position variable: the loop rotates
+        row.terms.emplace_back(k, a);
+      }
+  }
+  const Vec2 value(param::rowValue(period[0], x), param::rowValue(period[1], x));
+  const int axis = std::fabs(value.x()) >= std::fabs(value.y()) ? 0 : 1;
+  if (!(std::fabs(value[axis]) >= 1)) return std::nullopt;
+  const double sign = value[axis] > 0 ? 1.0 : -1.0;
+  solver::LinearRow row;
+  for (auto [k, a] : period[axis].terms) row.terms.emplace_back(k, sign * a);
+  row.rhs = minUnits + sign * period[axis].rhs;
+  if (key) *key = "loop:" + canonical(period[axis]).first;
+  return row;
+}
+
 namespace {
 
 Index singularCount(const decimate::DecimatedMap& minus) {

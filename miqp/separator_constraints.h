@@ -7,6 +7,7 @@
 #pragma once
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ std::vector<Separator> separatorConstraints(
     const GridProblem& problem, const solver::Vector& x,
     const std::vector<separate::ConePath>& paths,
     double diagonalThreshold = std::numeric_limits<double>::infinity());
+
+// A grid loop's length bound (paper Sec. 3.3's separator idea for a handle instead of a cone
+// pair): the loop that leaves corner `corner`'s face, crosses the halfedges `crossed` and comes
+// back to it (extract::GridLoop) is translated by the transitions it crosses; where its grid
+// line closes after 2 units, two grid edges join the same two grid points and the quad mesh is
+// not manifold there. The row sign * (translation on its larger axis) >= minUnits, or nothing
+// when the loop also rotates, or its translation under x is shorter than 1. `key` (optional)
+// receives the translation's expression (the same loop in any round has the same key).
+std::optional<solver::LinearRow> gridLoopRow(const GridProblem& problem, const solver::Vector& x,
+                                             Index corner, const std::vector<Index>& crossed,
+                                             double minUnits, std::string* key = nullptr);
 
 struct SeparatorStageOptions {
   separate::SeparatorOptions search;

@@ -9,6 +9,8 @@
 #include <future>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include "field/singularities.h"
 #include "mesh/connectivity.h"
@@ -277,8 +279,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   mo.problem.scale = startScale;
   mo.problem.alpha = opt.alpha;
   if (useE3) mo.problem.e3 = &e3;
-  for (int attempt = 0; attempt <= opt.maxRefinementAttempts; ++attempt) {
-    out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, sep.rows, mo); });
+  std::vector<solver::LinearRow> rows = sep.rows;  // separators, then grid loop rows
+  std::set<std::string> loopKeys;
+  int loopRounds = 0;
+  std::optional<RemeshResult> sheetResult;  // valid through sheets, while longer loops are tried
+  for (int attempt = 0; attempt <= opt.maxRefinementAttempts + loopRounds; ++attempt) {
+    out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, rows, mo); });
     if (!out.integer.valid) {
       out.message = "no valid integer-grid map: " + out.integer.message;
       st.scaleLimitReached = out.integer.stats.scaleLimitReached;
@@ -372,12 +378,52 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
                      " quads dropped as non-manifold (folds, or a grid too coarse around a handle)"
                      "; ";
     for (const std::string& r : out.quadCheck.reasons) out.message += r + "; ";
+    if (opt.miqp.log && ex.stats.doubledEdgePairs)
+      opt.miqp.log("extract: " + std::to_string(ex.stats.doubledEdgePairs) +
+                   " grid point pairs joined by two edges; " +
+                   (ex.stats.sheetQuads
+                        ? std::to_string(ex.stats.sheetQuads) + " quads added by sheets"
+                        : std::string("no sheet could split them")));
     if (opt.miqp.log)
       opt.miqp.log("attempt " + std::to_string(attempt + 1) + " at scale " +
                    std::to_string(st.scale) + ": " + std::to_string(out.quads.numFaces()) +
                    " quads, " + std::to_string(st.foldedBeforeUntangling) +
                    " folded before untangling; " + (out.valid ? "valid" : out.message));
-    if (out.valid || !out.mapCheck.valid) break;
+    if (!out.mapCheck.valid) break;
+    // Grid lines closing after 2 units around a handle (two edges between the same two grid
+    // points): the same scale again with each such loop at least 3 units long. A result valid
+    // only through extraction's sheets (extract/double_edges.h) is kept in case that fails.
+    Index added = 0;
+    if (loopRounds < opt.maxGridLoopRounds && !refined.ok && !ex.doubledEdgeLoops.empty()) {
+      for (const extract::GridLoop& loop : ex.doubledEdgeLoops) {
+        std::string key;
+        std::optional<solver::LinearRow> row =
+            miqp::gridLoopRow(out.integer.problem, out.integer.x, 3 * loop.face, loop.crossed,
+                              opt.minGridLoopUnits, &key);
+        if (row && loopKeys.insert(key).second) rows.push_back(std::move(*row)), ++added;
+      }
+      st.gridLoopRows += added;
+      if (opt.miqp.log)
+        opt.miqp.log("grid loops: " + std::to_string(ex.doubledEdgeLoops.size()) + " of " +
+                     std::to_string(ex.stats.doubledEdgePairs) + " doubled pairs traced, " +
+                     std::to_string(added) + " new rows of at least " +
+                     std::to_string(int(opt.minGridLoopUnits)) + " units");
+    }
+    const bool throughSheets = out.valid && ex.stats.sheetQuads > 0;
+    if (throughSheets && (!sheetResult || out.quads.numFaces() < sheetResult->quads.numFaces())) {
+      sheetResult = out;
+      sheetResult->integer.problem = {};
+    }
+    if (added > 0) {
+      ++loopRounds;
+      mo.problem.scale = out.integer.problem.scale;
+      continue;
+    }
+    // Sheets along long chords add many stretched quads: a finer grid may give fewer.
+    if (out.valid &&
+        (!throughSheets || ex.stats.sheetQuads <= opt.maxSheetQuadFraction *
+                                                      (out.quads.numFaces() - ex.stats.sheetQuads)))
+      break;
     if (static_cast<double>(out.quads.numFaces()) * 2 > opt.miqp.maxQuads)
       break;  // refining would exceed the quad budget
     mo.problem.scale = out.integer.problem.scale * std::sqrt(2.0);
@@ -385,6 +431,17 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
       st.scaleLimitReached = true;
       break;
     }
+  }
+  if (sheetResult && (!out.valid || sheetResult->quads.numFaces() < out.quads.numFaces())) {
+    // The result with sheets, with the stage times and counts of the whole run.
+    RemeshStats now = std::move(st);
+    out = std::move(*sheetResult);
+    st.stageSeconds = std::move(now.stageSeconds);
+    st.attempts = now.attempts, st.gridLoopRows = now.gridLoopRows;
+    st.scaleLimitReached = false;
+    if (opt.miqp.log)
+      opt.miqp.log("the result with sheets at scale " + std::to_string(st.scale) + " is kept (" +
+                   std::to_string(out.quads.numFaces()) + " quads)");
   }
   out.integer.problem = {};  // large, not needed by callers
   return out;

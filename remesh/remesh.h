@@ -88,6 +88,17 @@ struct RemeshOptions {
   bool untangle = true;  // move the vertices around quads folded on the surface (remesh/untangle.h)
   // Re-solve at sqrt 2 x the density while the quads fold on the surface.
   int maxRefinementAttempts = 6;
+  // Where extraction finds a grid line that closes after 2 units around a handle (two edges
+  // between the same two grid points), the same scale is solved again with that loop at least
+  // minGridLoopUnits long (miqp::gridLoopRow), up to this many times per run, before the grid is
+  // made finer. 0: only finer grids (and extraction's sheets, ExtractOptions::splitDoubleEdges).
+  int maxGridLoopRounds = 3;
+  double minGridLoopUnits = 3;
+  // A result valid through extraction's sheets (no loop row left to add) is returned when the
+  // sheets added at most this fraction of quads; otherwise finer grids are tried too and the
+  // valid result with fewer quads is returned (fertility edge-rel 0.2: one sheet of 430 quads
+  // at scale 2 against 233 quads at scale 2.83 without sheets).
+  double maxSheetQuadFraction = 0.25;
   // When the result does not verify with detected sharp edges, run once more without them
   // (stats.sharpFeaturesDropped tells).
   bool dropFeaturesOnFailure = true;
@@ -154,8 +165,9 @@ struct RemeshStats {
   // sharp edges is limited to maxScaleWithFeatures before the run without them).
   bool scaleLimitReached = false;
   bool onInspectionSurface = false;  // quads placed and checked on options.inspectionSurface
-  int attempts = 0;  // stage 6-9 runs (more than 1: the quads folded on the surface)
-  double scale = 1;  // 2^k of the primal heuristic (1 = the requested size)
+  Index gridLoopRows = 0;  // rows making handle loops at least RemeshOptions::minGridLoopUnits long
+  int attempts = 0;        // stage 6-9 runs (more than 1: the quads folded on the surface)
+  double scale = 1;        // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 

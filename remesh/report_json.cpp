@@ -64,6 +64,9 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
   j["extract"] = {{"quads", r.extractStats.quads},
                   {"unclosed_faces", r.extractStats.unclosedFaces},
                   {"placement_walk_failures", s.placementWalkFailures},
+                  {"doubled_edge_pairs", r.extractStats.doubledEdgePairs},
+                  {"sheet_quads", r.extractStats.sheetQuads},
+                  {"grid_loop_rows", s.gridLoopRows},
                   {"attempts", s.attempts}};
   j["valid"] = r.valid;
   if (!r.valid) j["reason"] = r.message;

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-add_executable(test_extract test_extract.cpp test_qex_suite.cpp)
+add_executable(test_extract test_extract.cpp test_double_edges.cpp test_qex_suite.cpp)
 target_link_libraries(test_extract PRIVATE rmiq_test_support)
 gtest_discover_tests(test_extract DISCOVERY_TIMEOUT 60)
 # The extraction benchmark (source in bench/, named for extraction; not a test).

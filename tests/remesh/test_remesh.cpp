@@ -307,3 +307,27 @@ TEST(Remesh, ScanNoiseSharpEdgesAreDroppedBeforeTheFirstField) {
       static_cast<int>(predicted.r.quads.numFaces()), predicted.seconds,
       static_cast<int>(tested.r.quads.numFaces()), tested.seconds, relaxedStages);
 }
+
+// The torus at edge-rel 0.45: the map at scale 1.41 has a grid line that closes after 2 units
+// around the tube, so two grid points are joined by two edges. The search is run again at the
+// same scale with that loop at least 3 units long (RemeshOptions::maxGridLoopRounds).
+TEST(Remesh, ShortHandleLoopsAreLengthenedAtTheSameScale) {
+  const TriMesh mesh = examples::torus();
+  remesh::RemeshOptions o = remesh::frontEndDefaults();
+  o.sizing.edgeRel = 0.45;
+  o.check.samples = 5000;
+  const Timed x = run(mesh, o);
+  expectValidRemesh(mesh, x.r, "torus edge-rel 0.45");
+  EXPECT_GT(x.r.stats.gridLoopRows, 0);
+  remesh::RemeshOptions finer = o;
+  finer.maxGridLoopRounds = 0;
+  const Timed y = run(mesh, finer);
+  expectValidRemesh(mesh, y.r, "torus edge-rel 0.45 without loop rows");
+  EXPECT_EQ(y.r.stats.gridLoopRows, 0);
+  std::printf(
+      "[remesh] torus edge-rel 0.45: %d quads at scale %.3g with %d loop rows, %d sheet "
+      "quads (%.2f s); without loop rows %d quads at scale %.3g, %d sheet quads (%.2f s)\n",
+      int(x.r.quads.numFaces()), x.r.stats.scale, int(x.r.stats.gridLoopRows),
+      int(x.r.extractStats.sheetQuads), x.seconds, int(y.r.quads.numFaces()), y.r.stats.scale,
+      int(y.r.extractStats.sheetQuads), y.seconds);
+}
