@@ -282,6 +282,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   std::vector<solver::LinearRow> rows = sep.rows;  // separators, then grid loop rows
   std::set<std::string> loopKeys;
   int loopRounds = 0;
+  bool afterLoopRows = false;               // this attempt is the search again with new loop rows
   std::optional<RemeshResult> sheetResult;  // valid through sheets, while longer loops are tried
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts + loopRounds; ++attempt) {
     out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, rows, mo); });
@@ -417,8 +418,17 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     if (added > 0) {
       ++loopRounds;
       mo.problem.scale = out.integer.problem.scale;
+      afterLoopRows = true;
       continue;
     }
+    // Lengthened loops that left the map invalid at this scale: the finer grid starts from the
+    // separators alone (its own short loops, if any, are found there again). With the rows kept,
+    // botijo edge-rel 0.2 found a map at 2.83 that folded, one attempt more than without.
+    if (afterLoopRows && !out.valid) {
+      rows.resize(sep.rows.size());
+      loopKeys.clear();
+    }
+    afterLoopRows = false;
     // Sheets along long chords add many stretched quads: a finer grid may give fewer.
     if (out.valid &&
         (!throughSheets || ex.stats.sheetQuads <= opt.maxSheetQuadFraction *
