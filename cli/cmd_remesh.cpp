@@ -226,6 +226,17 @@ Runner addRemeshCommand(CLI::App& app) {
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "
             "requested)\n",
             r.stats.scale, r.stats.requestedQuads);
+      if (r.stats.gridLoopRows > 0)
+        std::printf(
+            "  %d grid loops around handles closed after 2 units: searched again at the same "
+            "scale with them at least 3 units long\n",
+            static_cast<int>(r.stats.gridLoopRows));
+      if (r.extractStats.sheetQuads > 0)
+        std::printf(
+            "  %d grid point pairs joined by two edges: a sheet of %d quads through one of "
+            "each pair\n",
+            static_cast<int>(r.extractStats.doubledEdgePairs),
+            static_cast<int>(r.extractStats.sheetQuads));
       if (r.stats.separatorStartScale > 1)
         std::printf(
             "  the singular vertices are too close for that size: the search started at "
