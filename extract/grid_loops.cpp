@@ -9,7 +9,7 @@ std::optional<GridLoop> traceGridLoop(const Connectivity& conn, const SanitizedM
                                       const Vec2& start, const Vec2& step, int units,
                                       Index maxCrossings) {
   GridLoop loop;
-  loop.face = face, loop.start = start, loop.translation = double(units) * step;
+  loop.face = face, loop.translation = double(units) * step;
   Vec2 from = start, to = start + loop.translation;  // the segment, in the current face's chart
   Index f = face, entry = kInvalid;                  // entry: the halfedge of f crossed into it
   for (Index crossings = 0; crossings <= maxCrossings; ++crossings) {

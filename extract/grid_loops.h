@@ -19,9 +19,8 @@ namespace rmiq::extract {
 struct GridLoop {
   Index face = kInvalid;       // the path starts and ends in this face
   std::vector<Index> crossed;  // halfedges crossed, each the one of the face being left
-  Vec2 start = Vec2::Zero();   // the start point in face's chart
-  Vec2 translation =
-      Vec2::Zero();  // step x units: start + translation is start again after the loop
+  // units x step: the start point plus this is the start point again after the loop
+  Vec2 translation = Vec2::Zero();
 };
 
 // The path of the straight line from `start` (strictly inside `face`, in its chart) along
