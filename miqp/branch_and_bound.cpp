@@ -498,13 +498,15 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     GridProblem problem;
     SearchResult result;
     int k = 0;
-    double area = 0;  // parametric area of the map: its number of quads
+    double area = 0;       // parametric area of the map: its number of quads
+    bool ownRows = false;  // found with the scale's own separators (MiqpOptions::separatorsAt)
   };
   auto scaleOf = [&](int k) { return opt.problem.scale * std::pow(2.0, 0.5 * k); };
   // One attempt at scale 2^(k/2), without touching shared state (it may run on the second
   // thread): its statistics and log lines are merged when the ladder takes its result.
   struct Attempt {
-    std::optional<Found> found;
+    std::optional<Found> found;  // the problem and its search (a valid map or not)
+    bool valid() const { return found && found->result.best.valid; }
     MiqpStats stats;
     std::vector<std::string> log;
     std::string message;
@@ -514,27 +516,70 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     bool cheap = false;
     bool complete = true;  // false: cancelled on the second thread (its result is not used)
   };
+  auto logTo = [&](Attempt& a) {
+    MiqpOptions o = opt;
+    if (opt.log) o.log = [&a](const std::string& line) { a.log.push_back(line); };
+    return o;
+  };
+  auto areaOf = [](const Found& f) {
+    return f.result.best.valid ? parametricArea(f.problem.cornerUV(f.result.best.x))
+                               : std::numeric_limits<double>::infinity();
+  };
+  auto settle = [](Attempt& a) {
+    a.rootBound = a.found->result.rootBound;
+    a.message = a.found->result.message;
+    a.stop = a.found->result.stop;
+  };
+  auto budgetOf = [&](int k, bool cheap) {
+    const Index nodes = k == 0 ? opt.nodeLimit : cheap ? 0 : opt.scaledNodeLimit;
+    const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
+    return std::pair(nodes, time);
+  };
+  // Its first part, with the separators of the starting scale.
   auto run = [&](int k, bool cheap, const std::atomic<bool>* cancel) {
     Attempt a;
     a.cheap = cheap;
-    MiqpOptions o = opt;
-    if (opt.log) o.log = [&a](const std::string& line) { a.log.push_back(line); };
+    const MiqpOptions o = logTo(a);
     GridProblemOptions po = opt.problem;
     po.scale = scaleOf(k);
-    Found f{buildGridProblem(minus, po), {}, k};
+    a.found = Found{buildGridProblem(minus, po), {}, k};
+    Found& f = *a.found;
     a.integerVariables = static_cast<Index>(f.problem.integerVariables.size());
     a.orientationRows = static_cast<Index>(f.problem.orientationRows.size());
-    const Index nodes = k == 0 ? opt.nodeLimit : cheap ? 0 : opt.scaledNodeLimit;
-    const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
+    const auto [nodes, time] = budgetOf(k, cheap);
     f.result = search(f.problem, sep, o, nodes, time, a.stats, t0, cancel);
-    a.rootBound = f.result.rootBound;
-    a.message = f.result.message;
-    a.stop = f.result.stop;
-    if (f.result.best.valid) {
-      f.area = parametricArea(f.problem.cornerUV(f.result.best.x));
-      a.found = std::move(f);
-    }
+    f.area = areaOf(f);
+    settle(a);
     return a;
+  };
+  // Its second part: no valid map, or a poor one (see poorAreaRatio), with them: again with the
+  // scale's own separators (MiqpOptions::separatorsAt), the rounding and its fallbacks only
+  // (the search rarely finds a first map that they did not); the map of less area is kept.
+  // The ladder runs it when it takes the attempt (not ahead on the second thread, where a
+  // separator stage could not be cancelled once scale 1 succeeds).
+  auto ownSeparators = [&](Attempt& a) {
+    Found& f = *a.found;
+    const double s = f.problem.scale;
+    if (!opt.separatorsAt || !(f.area > opt.poorAreaRatio * s * s * area)) return;
+    const std::optional<std::vector<solver::LinearRow>> own = opt.separatorsAt(s);
+    if (!own) return;
+    // Its fallbacks stop at half the budget, without a minimum number of relaxations (with
+    // 64, plane_holes edge-rel 0.05 at 0.1-0.3 s per relaxation: 13 -> 30 s, the same map).
+    MiqpOptions o = logTo(a);
+    o.roundingMinRelaxations = 0;
+    if (o.log)
+      o.log(std::string(f.result.best.valid ? "a poor" : "no valid") +
+            " map with the starting scale's separators: rounding again with the " +
+            std::to_string(own->size()) + " of this scale");
+    ++a.stats.ownSeparatorRetries;
+    Found again{f.problem, {}, f.k, 0, true};
+    again.result =
+        search(again.problem, *own, o, 0, budgetOf(f.k, a.cheap).second, a.stats, t0, nullptr);
+    again.area = areaOf(again);
+    if (again.area < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
+      f = std::move(again);
+      settle(a);
+    }
   };
   // The ladder's next steps after scale 1 are scale 2 and then 1.41 (when scale 1 has no valid
   // map or a poor one): on a small M_- the second core runs them while scale 1 searches. The
@@ -554,11 +599,12 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     st.infeasibleNodes += a.stats.infeasibleNodes;
     st.prunedNodes += a.stats.prunedNodes;
     st.incumbents += a.stats.incumbents;
+    st.ownSeparatorRetries += a.stats.ownSeparatorRetries;
     if (st.firstIncumbentSeconds < 0) st.firstIncumbentSeconds = a.stats.firstIncumbentSeconds;
     if (opt.log) {
       char line[200];
       std::snprintf(line, sizeof line, "scale %.3g: %s, %s, %.2f s, %d nodes so far%s", scaleOf(k),
-                    a.stop.c_str(), a.found ? "valid" : "no valid map", secondsSince(t0),
+                    a.stop.c_str(), a.valid() ? "valid" : "no valid map", secondsSince(t0),
                     static_cast<int>(st.nodes), a.cheap ? " (rounding only)" : "");
       opt.log(line);
     }
@@ -566,8 +612,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       st.integerVariables = a.integerVariables;
       st.orientationRows = a.orientationRows;
       st.rootBound = a.rootBound;
-      if (!a.found) out.message = a.message;
+      if (!a.valid()) out.message = a.message;
     }
+    if (!a.valid()) return std::nullopt;
     return std::move(a.found);
   };
   auto attempt = [&](int k, bool cheap) -> std::optional<Found> {
@@ -575,8 +622,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (k == 2 && ahead2.valid()) a = ahead2.get();
     if (k == 1 && ahead1.valid()) a = ahead1.get();
     if (k > 2) cancelAhead = true;  // the ladder never comes back to 1 or 2
-    if (a && a->complete && !cheap) return merge(k, std::move(*a));
-    return merge(k, run(k, cheap, nullptr));
+    Attempt taken = a && a->complete && !cheap ? std::move(*a) : run(k, cheap, nullptr);
+    ownSeparators(taken);
+    return merge(k, std::move(taken));
   };
   auto overLimit = [&](int k) { return scaleOf(k) > opt.maxScale * (1 + 1e-9); };
   auto tooLarge = [&](int k) {
@@ -596,7 +644,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       try {
         Attempt a2 = run(2, false, &cancelAhead);
         a2.complete = !cancelAhead;
-        const bool need1 = a2.found && a2.complete;
+        const bool need1 = a2.valid() && a2.complete;
         promise2.set_value(std::move(a2));
         second = true;
         std::optional<Attempt> a1;
@@ -615,6 +663,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
       }
     });
   }
+  auto poor = [&](const Found& f) {
+    return f.area > opt.poorAreaRatio * scaleOf(f.k) * scaleOf(f.k) * area;
+  };
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
   for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
@@ -636,15 +687,15 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     }
     found = attempt(k, k > 0 && secondsSince(t0) > 3 * opt.timeLimit);
     top = k;
-    // One half step back down (k - 2 failed), while time is left.
+    // One half step back down (k - 2 failed), while time is left; a poor map there is kept
+    // only if it still has less area (rolling_stage --layout: 136000 at 2 against 571 quads
+    // at 2.83, from where the poor map's ladder climbed to 1357 at 5.66).
     if (found && k > 0 && secondsSince(t0) <= 3 * opt.timeLimit)
-      if (std::optional<Found> lower = attempt(k - 1, false)) found = std::move(lower);
+      if (std::optional<Found> lower = attempt(k - 1, false))
+        if (!poor(*lower) || lower->area < found->area) found = std::move(lower);
   }
   // A poor incumbent (far more quads than its scale asks for): larger scales, while time is
   // left, until one is not poor; the least area is kept.
-  auto poor = [&](const Found& f) {
-    return f.area > opt.poorAreaRatio * scaleOf(f.k) * scaleOf(f.k) * area;
-  };
   for (int step = 0; found && poor(*found) && step < opt.poorIncumbentSteps &&
                      secondsSince(t0) <= 3 * opt.timeLimit && !tooLarge(top + 2);
        ++step) {
@@ -668,6 +719,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   }
   if (found) {
     st.scaleSteps = found->k;
+    st.ownSeparators = found->ownRows;
     st.stop = found->k == 0 ? found->result.stop : "heuristic";
     out.objective = found->result.best.objective;
     out.bound = found->result.bound;

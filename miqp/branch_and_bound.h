@@ -15,6 +15,7 @@
 #pragma once
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,16 @@ struct MiqpOptions {
   // limit depends on the machine's speed either way, and slightly more with a second thread.
   bool parallelLadder = true;
   Index parallelLadderMaxVertices = 1000;
+  // Other separators for a scale of the ladder (optional; nothing: none). The rows given are
+  // those of the scale the ladder starts at: they keep apart every pair close on that grid,
+  // also on a finer one where most of them are not, and can leave no valid rounding at any
+  // scale (face edge-rel 0.2: 253 rows, valid at scale 8, 1127 quads; with the 146 rows of
+  // scale 2's own relaxation valid there, 148 quads). They also keep the cones from meeting
+  // where the finer grid's own rows do not (botijo 0.05: valid at 1.41 with them, not
+  // without). So a scale whose search finds no valid map with them, or a poor one (see
+  // poorAreaRatio), is rounded again with these, and the valid map of less area is kept.
+  // Called on the thread that called solveIntegerGridMap.
+  std::function<std::optional<std::vector<solver::LinearRow>>(double scale)> separatorsAt;
   std::function<void(const std::string&)>
       log;  // optional: one line per event of the search (rmiq -v)
   bool search =
@@ -88,6 +99,8 @@ struct MiqpStats {
   double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
   int scaleSteps = 0;              // 2^(k/2) is the scale of the result (1 = the requested size)
+  int ownSeparatorRetries = 0;     // scales rounded again with their own separators
+  bool ownSeparators = false;      // the result is such a scale's map (MiqpOptions::separatorsAt)
   std::string stop = "none";       // optimal | gap | node_limit | time_limit | stall | heuristic
   bool scaleLimitReached = false;  // no valid map below MiqpOptions::maxScale
 };

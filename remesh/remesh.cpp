@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <future>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -237,27 +238,31 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   // stage names: no valid map exists near the requested size anyway.
   double startScale = opt.miqp.problem.scale;
   miqp::SeparatorStage sep;
+  miqp::GridProblemOptions sepProblem = opt.miqp.problem;
+  sepProblem.alpha = opt.alpha;
+  if (useE3) sepProblem.e3 = &e3;
+  miqp::SeparatorStageOptions so;
+  so.search = opt.separatorSearch;
+  so.maxRounds = opt.maxSeparatorRounds;
+  so.maxPairsPerSingular = opt.maxSeparatorPairsPerSingular;
+  so.maxPairs = opt.maxSeparatorPairs;
+  so.diagonalThreshold = opt.diagonalSeparators;
+  auto separatorsAtScale = [&](double scale, const miqp::SeparatorStageOptions& o) {
+    miqp::GridProblemOptions po = sepProblem;
+    po.scale = scale;
+    return miqp::computeSeparators(minus, miqp::buildGridProblem(minus, po), o, opt.miqp.qp);
+  };
   if (opt.separators) {
     sep = timer.run("separators", [&] {
-      miqp::GridProblemOptions po = opt.miqp.problem;
-      po.alpha = opt.alpha;
-      if (useE3) po.e3 = &e3;
-      miqp::SeparatorStageOptions so;
-      so.search = opt.separatorSearch;
-      so.maxRounds = opt.maxSeparatorRounds;
-      so.maxPairsPerSingular = opt.maxSeparatorPairsPerSingular;
-      so.maxPairs = opt.maxSeparatorPairs;
-      so.diagonalThreshold = opt.diagonalSeparators;
       so.log = opt.miqp.log;
       for (;;) {
-        po.scale = startScale;
-        miqp::SeparatorStage s =
-            miqp::computeSeparators(minus, miqp::buildGridProblem(minus, po), so, opt.miqp.qp);
+        miqp::SeparatorStage s = separatorsAtScale(startScale, so);
         if (s.scale <= 1) return s;
         startScale *= s.scale;
         if (aboveLimit(startScale)) return s;  // over the limit: stopped below
       }
     });
+    so.log = nullptr;
   }
   st.separators = static_cast<Index>(sep.rows.size());
   st.separatorRounds = sep.rounds;
@@ -279,13 +284,39 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   mo.problem.scale = startScale;
   mo.problem.alpha = opt.alpha;
   if (useE3) mo.problem.e3 = &e3;
-  std::vector<solver::LinearRow> rows = sep.rows;  // separators, then grid loop rows
+  // Rows of the search: the separators of the starting scale, then grid loop rows.
+  std::vector<solver::LinearRow> loopRows;
+  auto withLoops = [&](std::vector<solver::LinearRow> r) {
+    r.insert(r.end(), loopRows.begin(), loopRows.end());
+    return r;
+  };
+  // Each larger scale's own separators, for a search that finds no valid map, or a stretched
+  // one, with those of the starting scale (miqp::MiqpOptions::separatorsAt): found once per
+  // scale.
+  std::map<long, std::optional<std::vector<solver::LinearRow>>> sepAt;
+  auto ownSeparators = [&](double scale) -> std::optional<std::vector<solver::LinearRow>> {
+    const long key = std::lround(4 * std::log2(scale / startScale));
+    if (key <= 0) return std::nullopt;
+    auto it = sepAt.find(key);
+    if (it == sepAt.end()) {
+      miqp::SeparatorStage s = separatorsAtScale(scale, so);
+      std::optional<std::vector<solver::LinearRow>> rows;
+      if (s.scale <= 1) rows = std::move(s.rows);  // (else too many close pairs there too)
+      it = sepAt.emplace(key, std::move(rows)).first;
+    }
+    if (!it->second) return std::nullopt;
+    return withLoops(*it->second);
+  };
+  if (opt.separators && opt.separatorsPerScale &&
+      minus.numVertices() <= opt.maxSeparatorsPerScaleVertices)
+    mo.separatorsAt = ownSeparators;
   std::set<std::string> loopKeys;
   int loopRounds = 0;
   bool afterLoopRows = false;               // this attempt is the search again with new loop rows
   std::optional<RemeshResult> sheetResult;  // valid through sheets, while longer loops are tried
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts + loopRounds; ++attempt) {
-    out.integer = timer.run("miqp", [&] { return miqp::solveIntegerGridMap(minus, rows, mo); });
+    out.integer = timer.run(
+        "miqp", [&] { return miqp::solveIntegerGridMap(minus, withLoops(sep.rows), mo); });
     if (!out.integer.valid) {
       out.message = "no valid integer-grid map: " + out.integer.message;
       st.scaleLimitReached = out.integer.stats.scaleLimitReached;
@@ -401,7 +432,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
         std::optional<solver::LinearRow> row =
             miqp::gridLoopRow(out.integer.problem, out.integer.x, 3 * loop.face, loop.crossed,
                               opt.minGridLoopUnits, &key);
-        if (row && loopKeys.insert(key).second) rows.push_back(std::move(*row)), ++added;
+        if (row && loopKeys.insert(key).second) loopRows.push_back(std::move(*row)), ++added;
       }
       st.gridLoopRows += added;
       if (opt.miqp.log)
@@ -425,7 +456,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     // separators alone (its own short loops, if any, are found there again). With the rows kept,
     // botijo edge-rel 0.2 found a map at 2.83 that folded, one attempt more than without.
     if (afterLoopRows && !out.valid) {
-      rows.resize(sep.rows.size());
+      loopRows.clear();
       loopKeys.clear();
     }
     afterLoopRows = false;

@@ -33,6 +33,8 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                {"root_bound", m.rootBound},
                {"first_incumbent_seconds", m.firstIncumbentSeconds},
                {"stop", m.stop},
+               {"own_separator_retries", m.ownSeparatorRetries},
+               {"own_separators", m.ownSeparators},
                {"scale", s.scale},
                {"seconds", m.seconds}};
   j["size"] = {{"requested_edge_length", s.requestedEdgeLength},

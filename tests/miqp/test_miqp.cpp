@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -414,6 +416,45 @@ TEST(Separators, TooManyClosePairsNameALargerScale) {
   const miqp::SeparatorStage normal =
       miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d), {}, miqp::MiqpOptions().qp);
   EXPECT_EQ(normal.scale, 1.0);
+}
+
+TEST(Miqp, ALargerScaleSearchesAgainWithItsOwnSeparators) {
+  // Rows that no map satisfies (x_k >= 1 and x_k <= 0) stand for separators that leave no
+  // valid rounding at any scale: alone they give no map. With MiqpOptions::separatorsAt each
+  // larger scale of the ladder is rounded again with the rows of its own relaxation, and the
+  // result is a valid map that keeps those rows.
+  Solved s{decimated(examples::sphere(), 0.2), {}, {}, 0};
+  const Minus& m = s.m;
+  miqp::MiqpOptions o = fastOptions();
+  o.maxScaleDoublings = 3;
+  const miqp::GridProblem g = miqp::buildGridProblem(m.d, o.problem);
+  ASSERT_FALSE(g.integerVariables.empty());
+  const Index k = g.integerVariables.front();
+  std::vector<solver::LinearRow> contradictory(2);
+  contradictory[0].terms = {{k, 1.0}}, contradictory[0].rhs = 1;
+  contradictory[1].terms = {{k, -1.0}}, contradictory[1].rhs = 0;
+  const miqp::IntegerGridMap none = miqp::solveIntegerGridMap(m.d, contradictory, o);
+  EXPECT_FALSE(none.valid);
+
+  std::map<double, std::vector<solver::LinearRow>> own;  // scale -> rows handed out
+  o.separatorsAt = [&](double scale) -> std::optional<std::vector<solver::LinearRow>> {
+    if (std::fabs(scale - 1) < 1e-9) return std::nullopt;  // the rows given are this scale's
+    miqp::GridProblemOptions po = o.problem;
+    po.scale = scale;
+    const miqp::SeparatorStage st =
+        miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d, po), {}, o.qp);
+    own[scale] = st.rows;
+    return st.rows;
+  };
+  s.igm = miqp::solveIntegerGridMap(m.d, contradictory, o);
+  ASSERT_TRUE(s.igm.valid) << s.igm.message;
+  EXPECT_GE(s.igm.stats.scaleSteps, 1);
+  EXPECT_TRUE(s.igm.stats.ownSeparators);
+  EXPECT_GE(s.igm.stats.ownSeparatorRetries, 1);
+  expectIntegerGridMap(s, "sphere 0.2, contradictory rows, own rows per scale");
+  ASSERT_EQ(own.count(s.igm.problem.scale), 1u);
+  for (const solver::LinearRow& row : own[s.igm.problem.scale])
+    EXPECT_GE(rowResidual(row, s.igm.x), -1e-7);
 }
 
 }  // namespace
