@@ -307,14 +307,18 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     if (!it->second) return std::nullopt;
     return withLoops(*it->second);
   };
-  if (opt.separators && opt.separatorsPerScale &&
-      minus.numVertices() <= opt.maxSeparatorsPerScaleVertices)
-    mo.separatorsAt = ownSeparators;
+  // Only for the ladder of the first scale: every map that such rows made coarser in the
+  // sweep came from it, and after folds on the surface one made botijo edge-rel 0.2 try a
+  // scale more (a map at 2.83 that flipped a quad again; 6 -> 8 s, the same 444 quads).
+  const bool perScale = opt.separators && opt.separatorsPerScale &&
+                        minus.numVertices() <= opt.maxSeparatorsPerScaleVertices;
   std::set<std::string> loopKeys;
   int loopRounds = 0;
   bool afterLoopRows = false;               // this attempt is the search again with new loop rows
   std::optional<RemeshResult> sheetResult;  // valid through sheets, while longer loops are tried
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts + loopRounds; ++attempt) {
+    mo.separatorsAt = nullptr;
+    if (perScale && mo.problem.scale == startScale) mo.separatorsAt = ownSeparators;
     out.integer = timer.run(
         "miqp", [&] { return miqp::solveIntegerGridMap(minus, withLoops(sep.rows), mo); });
     if (!out.integer.valid) {

@@ -80,7 +80,7 @@ struct RemeshOptions {
   // Separators on both axes for pairs whose smaller component is at least this (grid units;
   // miqp::SeparatorStageOptions::diagonalThreshold, off by default)
   double diagonalSeparators = std::numeric_limits<double>::infinity();
-  // A larger scale the search tries (its ladder, and the attempts after folds) that has no
+  // A larger scale of the first attempt's ladder (not of the attempts after folds) that has no
   // valid map with the starting scale's separators, or a stretched one, is rounded again with
   // those of its own relaxation (miqp::MiqpOptions::separatorsAt), for M_- up to this many
   // vertices (each costs a separator stage: Input_wheel's, 1070 vertices, take 1-40 s).
