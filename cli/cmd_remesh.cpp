@@ -98,7 +98,7 @@ Runner addRemeshCommand(CLI::App& app) {
                   "(grid units; e.g. 0.5): coarser results on some meshes, off by default");
   sub->add_flag("!--no-scale-separators", args->options.separatorsPerScale,
                 "A larger scale without a valid map (or with a stretched one) under the "
-                "starting scale's separators is not searched again with its own");
+                "starting scale's separators is not rounded again with its own");
   sub->add_option("--gap", args->options.miqp.relativeGap, "Stop the search at this relative gap")
       ->capture_default_str();
   sub->add_option("--stall-nodes", args->options.miqp.stallNodes,

@@ -521,9 +521,9 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (opt.log) o.log = [&a](const std::string& line) { a.log.push_back(line); };
     return o;
   };
-  auto areaOf = [](const Found& f) {
-    return f.result.best.valid ? parametricArea(f.problem.cornerUV(f.result.best.x))
-                               : std::numeric_limits<double>::infinity();
+  auto areaOf = [](const GridProblem& g, const SearchResult& r) {
+    return r.best.valid ? parametricArea(g.cornerUV(r.best.x))
+                        : std::numeric_limits<double>::infinity();
   };
   auto settle = [](Attempt& a) {
     a.rootBound = a.found->result.rootBound;
@@ -548,7 +548,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     a.orientationRows = static_cast<Index>(f.problem.orientationRows.size());
     const auto [nodes, time] = budgetOf(k, cheap);
     f.result = search(f.problem, sep, o, nodes, time, a.stats, t0, cancel);
-    f.area = areaOf(f);
+    f.area = areaOf(f.problem, f.result);
     settle(a);
     return a;
   };
@@ -572,12 +572,13 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
             " map with the starting scale's separators: rounding again with the " +
             std::to_string(own->size()) + " of this scale");
     ++a.stats.ownSeparatorRetries;
-    Found again{f.problem, {}, f.k, 0, true};
-    again.result =
-        search(again.problem, *own, o, 0, budgetOf(f.k, a.cheap).second, a.stats, t0, nullptr);
-    again.area = areaOf(again);
-    if (again.area < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
-      f = std::move(again);
+    SearchResult again =
+        search(f.problem, *own, o, 0, budgetOf(f.k, a.cheap).second, a.stats, t0, nullptr);
+    const double againArea = areaOf(f.problem, again);
+    if (againArea < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
+      f.result = std::move(again);
+      f.area = againArea;
+      f.ownRows = true;
       settle(a);
     }
   };
