@@ -11,6 +11,7 @@
 #include <optional>
 #include <tuple>
 
+#include "miqp/warm_starts.h"
 #include "param/relaxed.h"
 #include "solver/elimination.h"
 
@@ -34,6 +35,27 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Round-off decides nothing: an integer variable within 1e-9 (relative) of a multiple of 1/4
+// is that multiple, so ties (half-integers are common: (I - R90)^-1 = (I + R90) / 2) round and
+// order the same way however the relaxation was solved. Warm and cold solves differ by about
+// 1e-13, and without this face edge-rel 0.05 gave 322 quads one way and 598 the other.
+void snapIntegers(const GridProblem& g, solver::Vector& x) {
+  if (x.size() != g.numVariables()) return;
+  for (Index k : g.integerVariables) {
+    const double q = std::round(4 * x[k]) / 4;
+    if (std::fabs(x[k] - q) <= 1e-9 * std::max(1.0, std::fabs(x[k]))) x[k] = q;
+  }
+}
+
+// The distance of v to its rounding r, in steps of 1e-9: variables nearly as far from the
+// lattice (symmetric parts of a mesh) are ties, ordered by index, not by round-off. The order
+// of ties still decides much: by descending index fandisk edge-rel 0.1 gives 1672 quads
+// (ascending: 112) and rolling_stage --layout 571 (ascending: 1812); drawing both and keeping
+// the map of lower E4 was no better over the corpus (quads geometric mean 1.052 either way).
+double roundingDistance(double v, double r) {
+  return std::round(std::fabs(v - r) * 1e9) * 1e-9;
+}
+
 bool feasible(const solver::QpResult& r) {
   return r.status == solver::QpStatus::Optimal ||
          (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0 &&
@@ -49,7 +71,8 @@ struct Candidate {
 };
 
 Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep, Fixes fixes,
-                   const solver::Vector& x, const solver::QpOptions& qp, ActiveFaces* active) {
+                   const solver::Vector& x, const solver::QpOptions& qp, ActiveFaces* active,
+                   WarmStarts* warm) {
   const GridProblem& g = red.problem;
   Candidate c;
   std::vector<char> fixed(g.numVariables(), 0);
@@ -60,7 +83,7 @@ Candidate finalize(const ReducedGrid& red, const std::vector<solver::LinearRow>&
       fixes.emplace_back(k, std::round(x[k]));
     }
   }
-  const solver::QpResult r = solveRelaxation(red, sep, fixes, qp, active);
+  const solver::QpResult r = solveRelaxation(red, sep, fixes, qp, active, warm);
   if (!feasible(r)) return c;
   c.x = r.x;
   for (Index k : g.integerVariables)
@@ -102,14 +125,16 @@ struct RoundingBudget {
 Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::LinearRow>& sep,
                           solver::Vector x, const solver::QpOptions& qp, ActiveFaces* active,
                           const std::function<void(const std::string&)>& log, double step,
-                          RoundingBudget& budget) {
+                          RoundingBudget& budget, WarmStarts* warm) {
   const GridProblem& g = red.problem;
   auto late = [&] { return budget.late(); };
   solver::QpOptions bounded = qp;  // no solve of the rounding runs past its hard deadline
   bounded.deadline = budget.hard;
   auto solve = [&](const std::vector<solver::LinearRow>& rows, const Fixes& f) {
     ++budget.solves;
-    return solveRelaxation(red, rows, f, bounded, active);
+    solver::QpResult r = solveRelaxation(red, rows, f, bounded, active, warm);
+    snapIntegers(g, r.x);
+    return r;
   };
   Fixes fixes;
   auto roundTo = [step](double v) { return step * std::round(v / step); };
@@ -145,9 +170,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       for (size_t i = 0; i < red.branchVariables.size(); ++i) {
         if (red.branchClass[i] != cls) continue;
         const double v = xs[red.branchVariables[i]];
-        order.emplace_back(std::fabs(v - roundTo(v)), red.branchVariables[i]);
+        order.emplace_back(roundingDistance(v, roundTo(v)), red.branchVariables[i]);
       }
-      std::sort(order.begin(), order.end());
+      std::sort(order.begin(), order.end());  // ties by index
       return order;
     };
     const std::vector<std::pair<double, Index>> order = orderAt(x);
@@ -251,7 +276,9 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       while (!open.empty()) {
         if (++solves > kMaxSolves || late()) return false;
         std::sort(open.begin(), open.end(), [&](Index a, Index b) {
-          return std::fabs(x[a] - roundTo(x[a])) < std::fabs(x[b] - roundTo(x[b]));
+          const double da = roundingDistance(x[a], roundTo(x[a])),
+                       db = roundingDistance(x[b], roundTo(x[b]));
+          return da < db || (da == db && a < b);
         });
         const size_t chunk =
             std::max<size_t>(1, static_cast<size_t>(std::ceil(fraction * open.size())));
@@ -300,7 +327,7 @@ Candidate roundSequential(const ReducedGrid& red, const std::vector<solver::Line
       return {};
     }
   }
-  return finalize(red, sep, fixes, x, qp, active);
+  return finalize(red, sep, fixes, x, qp, active, warm);
 }
 
 struct Node {
@@ -331,11 +358,24 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   ActiveFaces active;
   const ReducedGrid red(g, opt.qp);
   const std::vector<solver::LinearRow> sep = red.toReduced(separators);
+  std::optional<WarmStarts> warmStarts;
+  if (opt.maxWarmStartUnknowns > 0) warmStarts.emplace(red, opt.qp, opt.maxWarmStartUnknowns);
+  WarmStarts* warm = warmStarts ? &*warmStarts : nullptr;
+  struct CountWarmStarts {  // on every return
+    const WarmStarts* warm;
+    MiqpStats& st;
+    ~CountWarmStarts() {
+      if (!warm) return;
+      st.warmStartRelaxations += warm->solves();
+      st.warmStarted += warm->warmSolves();
+    }
+  } countWarmStarts{warm, st};
   if (opt.log)
     opt.log(std::to_string(red.branchVariables.size()) + " of " +
             std::to_string(g.integerVariables.size()) + " integer variables to branch on, " +
             (red.latticeExact ? "the others follow as integers" : "with parity conditions"));
-  const solver::QpResult root = solveRelaxation(red, sep, {}, opt.qp, &active);
+  solver::QpResult root = solveRelaxation(red, sep, {}, opt.qp, &active, warm);
+  snapIntegers(g, root.x);
   ++st.nodes;
   if (!feasible(root)) {
     out.message = std::string("relaxation ") + solver::toString(root.status) + " " + root.message;
@@ -355,7 +395,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   budget.minSolves = opt.roundingMinRelaxations;
   budget.cancel = cancel;
   for (double step : {1.0, 2.0, 4.0}) {
-    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step, budget);
+    best = roundSequential(red, sep, root.x, opt.qp, &active, opt.log, step, budget, warm);
     if (best.valid) break;
   }
   if (opt.log) opt.log(std::string("rounding: ") + (best.valid ? "valid" : "no valid map"));
@@ -404,7 +444,8 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
         ++st.infeasibleNodes;
         continue;
       }
-      r = solveRelaxation(red, sep, node.fixes, opt.qp, &active);
+      r = solveRelaxation(red, sep, node.fixes, opt.qp, &active, warm);
+      snapIntegers(g, r.x);
       ++st.nodes;
     }
     if (!feasible(r)) {
@@ -425,7 +466,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     for (size_t i = 0; i < red.branchVariables.size(); ++i) {
       const Index k = red.branchVariables[i];
       if (fixed[k]) continue;
-      const double d = std::fabs(r.x[k] - std::round(r.x[k]));
+      const double d = roundingDistance(r.x[k], std::round(r.x[k]));
       if (d <= kIntegral)
         integral.emplace_back(k, std::round(r.x[k]));
       else
@@ -433,7 +474,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
     }
     std::sort(open.begin(), open.end());
     if (open.empty()) {
-      const Candidate cand = finalize(red, sep, node.fixes, r.x, opt.qp, &active);
+      const Candidate cand = finalize(red, sep, node.fixes, r.x, opt.qp, &active, warm);
       ++st.nodes;
       if (cand.valid && (!best.valid || cand.objective < best.objective)) {
         best = cand;
@@ -601,6 +642,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     st.prunedNodes += a.stats.prunedNodes;
     st.incumbents += a.stats.incumbents;
     st.ownSeparatorRetries += a.stats.ownSeparatorRetries;
+    st.warmStartRelaxations += a.stats.warmStartRelaxations;
+    st.warmStarted += a.stats.warmStarted;
     if (st.firstIncumbentSeconds < 0) st.firstIncumbentSeconds = a.stats.firstIncumbentSeconds;
     if (opt.log) {
       char line[200];

@@ -48,6 +48,9 @@ struct MiqpOptions {
   // time budget, but not before this many relaxations of the rounding (and at most timeLimit
   // after the root): the ladder's larger scales have a budget of about one relaxation.
   int roundingMinRelaxations = 64;
+  // Relaxations start from the closest solved one of the search (miqp/warm_starts.h) while
+  // the reduced problem has at most this many unknowns; 0: every one is solved cold.
+  Index maxWarmStartUnknowns = 600;
   double relativeGap = 0.02;  // stop when (incumbent - bound) / incumbent is below this
   double batchFraction =
       0.25;  // dive: round this fraction of the open variables of a class together
@@ -98,8 +101,11 @@ struct MiqpStats {
   Index integerVariables = 0, orientationRows = 0, separatorRows = 0;
   double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
-  int scaleSteps = 0;              // 2^(k/2) is the scale of the result (1 = the requested size)
-  int ownSeparatorRetries = 0;     // scales rounded again with their own separators
+  int scaleSteps = 0;           // 2^(k/2) is the scale of the result (1 = the requested size)
+  int ownSeparatorRetries = 0;  // scales rounded again with their own separators
+  // Relaxations solved from kept states (MiqpOptions::warmStarts), and of those the ones that
+  // started from a state with rows (not from the unconstrained minimizer).
+  Index warmStartRelaxations = 0, warmStarted = 0;
   bool ownSeparators = false;      // the result is such a scale's map (MiqpOptions::separatorsAt)
   std::string stop = "none";       // optimal | gap | node_limit | time_limit | stall | heuristic
   bool scaleLimitReached = false;  // no valid map below MiqpOptions::maxScale

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "miqp/warm_starts.h"
 #include "param/relaxed.h"
 
 namespace rmiq::miqp {
@@ -21,15 +22,11 @@ solver::QpResult infeasible(const std::string& why) {
 bool reducedFixes(const ReducedGrid& red, const Fixes& fixes,
                   std::vector<solver::LinearRow>& rows) {
   for (auto [k, v] : fixes) {
-    solver::LinearRow row;
-    for (decltype(red.Trows)::InnerIterator it(red.Trows, k); it; ++it)
-      if (it.value() != 0) row.terms.emplace_back(static_cast<Index>(it.col()), it.value());
-    row.rhs = v - red.sub.x0[k];
-    if (row.terms.empty()) {
-      if (std::fabs(row.rhs) > 1e-9 * std::max(1.0, std::fabs(v))) return false;
-      continue;
-    }
-    rows.push_back(std::move(row));
+    bool contradicts = false;
+    if (std::optional<solver::LinearRow> row = red.fixRow(k, v, contradicts))
+      rows.push_back(std::move(*row));
+    else if (contradicts)
+      return false;
   }
   return true;
 }
@@ -97,6 +94,17 @@ std::vector<solver::LinearRow> ReducedGrid::toReduced(
   return out;
 }
 
+std::optional<solver::LinearRow> ReducedGrid::fixRow(Index k, double v, bool& contradicts) const {
+  solver::LinearRow row;
+  for (decltype(Trows)::InnerIterator it(Trows, k); it; ++it)
+    if (it.value() != 0) row.terms.emplace_back(static_cast<Index>(it.col()), it.value());
+  row.rhs = v - sub.x0[k];
+  contradicts = false;
+  if (!row.terms.empty()) return row;
+  contradicts = std::fabs(row.rhs) > 1e-9 * std::max(1.0, std::fabs(v));
+  return std::nullopt;
+}
+
 solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
   std::map<Index, double> terms;
   double rhs = row.rhs;
@@ -115,9 +123,10 @@ solver::LinearRow ReducedGrid::toReduced(const solver::LinearRow& row) const {
 solver::QpResult solveRelaxation(const ReducedGrid& red,
                                  const std::vector<solver::LinearRow>& separators,
                                  const Fixes& fixes, const solver::QpOptions& qp,
-                                 ActiveFaces* active) {
+                                 ActiveFaces* active, WarmStarts* warm) {
   const GridProblem& g = red.problem;
   if (!red.sub.consistent) return infeasible("the equalities contradict each other");
+  if (warm && !warm->enabled()) warm = nullptr;
   solver::QuadraticProblem p;
   p.Q = red.Q;
   p.c = red.c;
@@ -137,26 +146,41 @@ solver::QpResult solveRelaxation(const ReducedGrid& red,
     r.objective += red.constant;
     return r;
   };
-  if (!active) {
-    p.inequalities = rowsOf(std::vector<char>(F, 1));
-    return toFull(solver::solveQp(p, qp));
-  }
+  // A warm start that fails numerically is solved again cold.
+  bool fromWarm = false;
+  auto warmOr = [&](const std::vector<char>* faces, auto&& cold) {
+    if (warm) {
+      solver::QpResult r = warm->solve(separators, fixes, faces);
+      fromWarm = r.status != solver::QpStatus::NumericalFailure;
+      if (fromWarm) return r;
+    }
+    return cold();
+  };
+  if (!active)
+    return warmOr(nullptr, [&] {
+      p.inequalities = rowsOf(std::vector<char>(F, 1));
+      return toFull(solver::solveQp(p, qp));
+    });
   // Lazy (paper Sec. 3.4): the constraints of the triangles that flipped are added and kept
   // for later solves; a triangle whose constraints hold cannot flip, so this ends with a
   // valid configuration, an infeasible subset (then the full set is infeasible too), or after
   // maxRounds with every triangle constrained.
   if (static_cast<Index>(active->face.size()) != F) active->face.assign(F, 0);
-  const solver::QpSession session(p, qp);
+  std::optional<solver::QpSession> session;  // the cold path: built on first use
   solver::QpResult r;
   bool forceAll = false;
   for (int round = 0;; ++round) {
     const bool all = forceAll || round >= active->maxRounds;
-    r = toFull(session.solve(rowsOf(all ? std::vector<char>(F, 1) : active->face)));
+    r = warmOr(all ? nullptr : &active->face, [&] {
+      if (!session) session.emplace(p, qp);
+      return toFull(session->solve(rowsOf(all ? std::vector<char>(F, 1) : active->face)));
+    });
     if (!(r.status == solver::QpStatus::Optimal ||
           (r.status == solver::QpStatus::IterationLimit && r.minInequalitySlack >= 0))) {
-      if (all) return r;
       // A subset of the constraints cannot be infeasible when the whole set is not, but the
-      // interior point can misjudge a degenerate subset: the whole set decides.
+      // interior point can misjudge a degenerate subset: the whole set decides. The active
+      // set's infeasibility is a Farkas certificate on the subset: it holds for the whole.
+      if (all || (fromWarm && r.status == solver::QpStatus::Infeasible)) return r;
       forceAll = true;
       continue;
     }

@@ -9,6 +9,7 @@
 // the search time on botijo.
 #pragma once
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct ReducedGrid {
   solver::LinearRow toReduced(const solver::LinearRow& row) const;
   std::vector<solver::LinearRow> toReduced(const std::vector<solver::LinearRow>& rows) const;
   solver::Vector toFull(const solver::Vector& y) const { return sub.T * y + sub.x0; }
+  // The fix x_k = v as a row in y; nothing if the equalities determine x_k (then
+  // `contradicts` says whether they give another value).
+  std::optional<solver::LinearRow> fixRow(Index k, double v, bool& contradicts) const;
 };
 
 using Fixes = std::vector<std::pair<Index, double>>;
@@ -55,10 +59,15 @@ using Fixes = std::vector<std::pair<Index, double>>;
 // The QP relaxation with some variables fixed (x_k = value) at the problem's scale: all
 // orientation constraints (active == nullptr) or lazily those of `active`. `separators` are
 // rows in the reduced variables (ReducedGrid::toReduced, once per search).
+class WarmStarts;
+
+// The relaxation with the fixes: the separators (in the reduced variables) and the orientation
+// rows of every triangle, or lazily of those that flip (`active`, kept for later solves).
+// With `warm` (enabled), from the closest solved state of the search (miqp/warm_starts.h).
 solver::QpResult solveRelaxation(const ReducedGrid& reduced,
                                  const std::vector<solver::LinearRow>& separators,
                                  const Fixes& fixes, const solver::QpOptions& qp,
-                                 ActiveFaces* active = nullptr);
+                                 ActiveFaces* active = nullptr, WarmStarts* warm = nullptr);
 // The same for a single solve, separators in the problem's variables (the equalities are
 // eliminated for this call).
 solver::QpResult solveRelaxation(const GridProblem& problem,

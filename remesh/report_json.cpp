@@ -35,6 +35,8 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                {"stop", m.stop},
                {"own_separator_retries", m.ownSeparatorRetries},
                {"own_separators", m.ownSeparators},
+               {"warm_start_relaxations", m.warmStartRelaxations},
+               {"warm_started", m.warmStarted},
                {"scale", s.scale},
                {"seconds", m.seconds}};
   j["size"] = {{"requested_edge_length", s.requestedEdgeLength},

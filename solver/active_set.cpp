@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "solver/active_set.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -18,16 +19,55 @@ void givens(double a, double b, double& c, double& s, double& r) {
   c = a / r, s = b / r;
 }
 
+// L^-T for the lower triangular L (in the lower triangle of `L`), by blocks of columns: block
+// column [s, e) of the upper triangular inverse has rows < e only, so each is a triangular
+// solve with the leading e x e block (a third of the flops of a solve with the identity).
+Eigen::MatrixXd inverseTransposeOfLower(const Eigen::MatrixXd& L) {
+  const Index n = L.rows();
+  constexpr Index kBlock = 32;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  for (Index s = 0; s < n; s += kBlock) {
+    const Index e = std::min(n, s + kBlock);
+    J.block(s, s, e - s, e - s).setIdentity();
+    L.topLeftCorner(e, e).triangularView<Eigen::Lower>().transpose().solveInPlace(
+        J.block(0, s, e, e - s));
+  }
+  return J;
+}
+
 }  // namespace
 
+bool denseStart(const SparseMatrix& H, const Vector& h, Eigen::MatrixXd& J0, Vector& yFree) {
+  const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(H)};
+  if (llt.info() != Eigen::Success) return false;
+  // One step of iterative refinement: the dense solve alone moved rounding decisions (fandisk
+  // edge-rel 0.01: no valid map at scale 1, 18907 quads instead of 9825; face 0.1: 618 instead
+  // of 118), with it they are the sparse solve's again (9825, 123).
+  yFree = llt.solve(-h);
+  yFree += llt.solve(Vector(-h - H * yFree));
+  J0 = inverseTransposeOfLower(llt.matrixLLT());
+  return true;
+}
+
 DualActiveSet::DualActiveSet(const Eigen::MatrixXd& J0, const Vector& yFree)
-    : J_(J0), R_(Eigen::MatrixXd::Zero(J0.rows(), J0.rows())), work_(J0.rows()), y_(yFree) {}
+    : J_(J0),
+      R_(Eigen::MatrixXd::Zero(std::min<Index>(J0.rows(), 64), std::min<Index>(J0.rows(), 64))),
+      work_(J0.rows()),
+      y_(yFree) {}
 
 void DualActiveSet::addRow(const LinearRow& row, bool equality) {
   Row r{row, 0.0, equality};
+  // Coefficients left by cancellation (as the session's presolve): a row without any is
+  // determined, and either holds or is the whole certificate of infeasibility.
+  r.row.terms.clear();
+  for (auto [k, a] : row.terms)
+    if (std::fabs(a) > kEmptyCoefficient) r.row.terms.emplace_back(k, a);
   double sq = 0;
-  for (auto [k, a] : row.terms) sq += a * a;
+  for (auto [k, a] : r.row.terms) sq += a * a;
   r.norm = std::sqrt(sq);
+  const double miss = kDeterminedSlack * (1 + std::fabs(row.rhs));
+  if (r.norm == 0 && violatedRow_ < 0 && (equality ? std::fabs(row.rhs) > miss : row.rhs > miss))
+    violatedRow_ = numRows();
   rows_.push_back(std::move(r));
   isActive_.push_back(0);
 }
@@ -67,6 +107,10 @@ bool DualActiveSet::add(Vector& d) {
     tail.tail(k - 1).setZero();
   }
   if (std::fabs(d[q_]) <= 1e-14 * d.head(q_ + 1).norm() || d[q_] == 0) return false;
+  if (q_ + 1 > R_.cols()) {  // R grows with the working set (states are copied: keep it small)
+    const Index cap = std::min<Index>(n, 2 * R_.cols() + 1);
+    R_.conservativeResizeLike(Eigen::MatrixXd::Zero(cap, cap));
+  }
   R_.col(q_).head(q_ + 1) = d.head(q_ + 1);
   ++q_;
   return true;
@@ -118,6 +162,10 @@ ActiveSetResult DualActiveSet::solve(double tolerance, int maxIterations) {
     out.y = y_;
     return out;
   };
+  if (violatedRow_ >= 0) {
+    out.duals[violatedRow_] = rows_[static_cast<size_t>(violatedRow_)].row.rhs > 0 ? 1 : -1;
+    return finish(QpStatus::Infeasible, "a row without free variables is violated");
+  }
   for (int it = 0;; ++it) {
     // The most violated row (relative to its tolerance) enters, equalities first: they never
     // leave, so the inequalities are then chosen on the affine set they define.

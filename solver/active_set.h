@@ -30,11 +30,18 @@ struct ActiveSetResult {
   std::string message;
 };
 
+// H = L L' densely: J0 = L^-T and yFree = -H^-1 h; false if H is not numerically positive
+// definite.
+bool denseStart(const SparseMatrix& H, const Vector& h, Eigen::MatrixXd& J0, Vector& yFree);
+
 class DualActiveSet {
  public:
   // J0 = L^-T for H = L L' and yFree = -H^-1 h: the state without rows.
   DualActiveSet(const Eigen::MatrixXd& J0, const Vector& yFree);
 
+  // Coefficients up to this size are dropped; a row without others is determined, and is
+  // violated if it misses its bound by more than kDeterminedSlack (1 + |b|).
+  static constexpr double kEmptyCoefficient = 1e-12, kDeterminedSlack = 1e-9;
   // Appends a row in y (terms a, rhs b): a'y >= b, or a'y = b. Rows enter the working set in
   // the next solve if they are violated at the current point.
   void addRow(const LinearRow& row, bool equality);
@@ -71,6 +78,7 @@ class DualActiveSet {
   std::vector<double> sign_;    // +1, or -1 for an equality entered from above
   Vector u_;                    // their multipliers (for the normalized, signed rows)
   std::vector<char> isActive_;  // per row
+  Index violatedRow_ = -1;      // the first determined row that is violated
 };
 
 // One solve from the state without rows (the rows of C, right-hand sides d, all >=).

@@ -117,22 +117,6 @@ SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
   return M;
 }
 
-// L^-T for the lower triangular L (in the lower triangle of `L`), by blocks of columns: block
-// column [s, e) of the upper triangular inverse has rows < e only, so each is a triangular
-// solve with the leading e x e block (a third of the flops of a solve with the identity).
-Eigen::MatrixXd inverseTransposeOfLower(const Eigen::MatrixXd& L) {
-  const Index n = L.rows();
-  constexpr Index kBlock = 32;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
-  for (Index s = 0; s < n; s += kBlock) {
-    const Index e = std::min(n, s + kBlock);
-    J.block(s, s, e - s, e - s).setIdentity();
-    L.topLeftCorner(e, e).triangularView<Eigen::Lower>().transpose().solveInPlace(
-        J.block(0, s, e, e - s));
-  }
-  return J;
-}
-
 // The original variable of each column if T only selects variables (one entry 1 per column,
 // as after eliminating fixes x_k = v), else nothing.
 std::optional<std::vector<Index>> selectedColumns(const SparseMatrix& T) {
@@ -208,15 +192,8 @@ QpSession::QpSession(const QuadraticProblem& p, const QpOptions& opt)
     // Small: H = L L' densely, J = L^-T once per Hessian (every solve of the session starts
     // the active set from it). No sparse factorization: for a few hundred unknowns its
     // analysis cost as much as the dense one (branch-and-bound nodes).
-    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(m.H)};
-    if (llt.info() == Eigen::Success) {
+    if (denseStart(m.H, m.h, m.denseJ, m.yFree)) {
       m.factored = true;
-      // One step of iterative refinement: the dense solve alone moved rounding decisions
-      // (fandisk edge-rel 0.01: no valid map at scale 1, 18907 quads instead of 9825; face
-      // 0.1: 618 instead of 118), with it they are the sparse solve's again (9825, 123).
-      m.yFree = llt.solve(-m.h);
-      m.yFree += llt.solve(Vector(-m.h - m.H * m.yFree));
-      m.denseJ = inverseTransposeOfLower(llt.matrixLLT());
       return;
     }
   }

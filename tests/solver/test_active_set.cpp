@@ -128,3 +128,22 @@ TEST(DualActiveSet, ContradictingEqualityAndInequalityIsInfeasibleWithACertifica
   EXPECT_LE(combo.lpNorm<Eigen::Infinity>(), 1e-9);
   EXPECT_GT(rhs, 1e-9);
 }
+
+TEST(DualActiveSet, ARowWithoutFreeVariablesHoldsOrIsTheCertificate) {
+  // A separator on variables the equalities determine has no coefficients left in y (or only
+  // round-off): it is decided by its right-hand side alone, as in the session's presolve.
+  std::mt19937 rng(5);
+  const Dense d = randomConvex(4, rng);
+  DualActiveSet holds(d.J0, d.yFree);
+  holds.addRow(LinearRow{{{1, 1e-14}}, -2.0}, false);  // 0 >= -2
+  const ActiveSetResult a = holds.solve(1e-12, 100);
+  ASSERT_EQ(a.status, QpStatus::Optimal);
+  EXPECT_LE((a.y - d.yFree).norm(), 1e-12);  // nothing else constrains: the free minimizer
+  DualActiveSet violated(d.J0, d.yFree);
+  violated.addRow(LinearRow{{{2, 1.0}}, -100.0}, false);  // y2 >= -100, holds
+  violated.addRow(LinearRow{{}, 1.0}, false);             // 0 >= 1
+  const ActiveSetResult b = violated.solve(1e-12, 100);
+  ASSERT_EQ(b.status, QpStatus::Infeasible);
+  EXPECT_EQ(b.duals[1], 1.0);
+  EXPECT_EQ(b.duals[0], 0.0);
+}
