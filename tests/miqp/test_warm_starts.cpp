@@ -49,7 +49,12 @@ TEST(WarmStarts, FixesAndSiblingsGiveTheColdRelaxations) {
 
   miqp::WarmStarts warm(red, o.qp, o.maxWarmStartUnknowns);
   ASSERT_TRUE(warm.enabled()) << red.numReduced() << " unknowns";
-  const solver::QpResult root = warm.solve(sep, {}, nullptr);
+  Index solves = 0;
+  auto warmSolve = [&](const miqp::Fixes& f) {
+    ++solves;
+    return warm.solve(sep, f, nullptr);
+  };
+  const solver::QpResult root = warmSolve({});
   expectSameRelaxation(g, root, miqp::solveRelaxation(red, sep, {}, o.qp), "root");
   ASSERT_EQ(root.status, solver::QpStatus::Optimal);
 
@@ -63,15 +68,14 @@ TEST(WarmStarts, FixesAndSiblingsGiveTheColdRelaxations) {
       const Index k = red.branchVariables[next];
       fixes.emplace_back(k, std::round(x[k]));
     }
-    const solver::QpResult w = warm.solve(sep, fixes, nullptr);
+    const solver::QpResult w = warmSolve(fixes);
     expectSameRelaxation(g, w, miqp::solveRelaxation(red, sep, fixes, o.qp),
                          "dive " + std::to_string(fixes.size()));
     // The sibling: the last fix on its other side, from the same parent.
     miqp::Fixes sibling = fixes;
     const Index k = sibling.back().first;
     sibling.back().second += x[k] > sibling.back().second ? 1 : -1;
-    expectSameRelaxation(g, warm.solve(sep, sibling, nullptr),
-                         miqp::solveRelaxation(red, sep, sibling, o.qp),
+    expectSameRelaxation(g, warmSolve(sibling), miqp::solveRelaxation(red, sep, sibling, o.qp),
                          "sibling " + std::to_string(sibling.size()));
     if (w.status != solver::QpStatus::Optimal) {
       fixes = parent;  // back up, as the search does
@@ -86,8 +90,8 @@ TEST(WarmStarts, FixesAndSiblingsGiveTheColdRelaxations) {
   for (auto [k, v] : fixes) fixed[k] = 1;
   for (Index k : g.integerVariables)
     if (!fixed[k]) all.emplace_back(k, std::round(x[k]));
-  expectSameRelaxation(g, warm.solve(sep, all, nullptr), miqp::solveRelaxation(red, sep, all, o.qp),
+  expectSameRelaxation(g, warmSolve(all), miqp::solveRelaxation(red, sep, all, o.qp),
                        "every integer fixed");
   EXPECT_GT(warm.warmSolves(), 0);
-  EXPECT_EQ(warm.solves(), 2 + 2 * static_cast<Index>(tested));
+  EXPECT_EQ(warm.solves(), solves);
 }
