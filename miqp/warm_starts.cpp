@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include "param/orientation.h"
+
 namespace rmiq::miqp {
 namespace {
 
@@ -88,18 +90,13 @@ solver::QpResult WarmStarts::solve(const std::vector<solver::LinearRow>& separat
   if (best != 0) ++warmSolves_;
   // Into an evicted state's buffers when there is one: a fresh allocation of the dense
   // factors costs more in page faults than the copy itself.
+  // (Copy assignment keeps the buffers of equal size.)
   State next;
   if (!spare_.empty()) {
     next = std::move(spare_.back());
     spare_.pop_back();
-    next.qp = states_[best].qp;
-    next.separatorKey = states_[best].separatorKey;
-    next.fixes = states_[best].fixes;
-    next.faces = states_[best].faces;
-    next.allFaces = states_[best].allFaces;
-  } else {
-    next = states_[best];
   }
+  next = states_[best];
 
   solver::QpResult out;
   // The fixes beyond the prefix, as rows in the reduced variables.
@@ -141,9 +138,7 @@ solver::QpResult WarmStarts::solve(const std::vector<solver::LinearRow>& separat
     out.maxEqualityViolation = std::max(out.maxEqualityViolation, std::fabs(out.x[k] - v));
   out.minInequalitySlack = std::numeric_limits<double>::infinity();
   auto slackOf = [&](const solver::LinearRow& row) {
-    double s = -row.rhs;
-    for (auto [j, a] : row.terms) s += a * r.y[j];
-    out.minInequalitySlack = std::min(out.minInequalitySlack, s);
+    out.minInequalitySlack = std::min(out.minInequalitySlack, param::rowValue(row, r.y));
   };
   for (const solver::LinearRow& row : separators) slackOf(row);
   for (Index f = 0; f < F; ++f)
