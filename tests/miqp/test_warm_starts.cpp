@@ -50,9 +50,9 @@ TEST(WarmStarts, FixesAndSiblingsGiveTheColdRelaxations) {
   miqp::WarmStarts warm(red, o.qp, o.maxWarmStartUnknowns);
   ASSERT_TRUE(warm.enabled()) << red.numReduced() << " unknowns";
   Index solves = 0;
-  auto warmSolve = [&](const miqp::Fixes& f) {
+  auto warmSolve = [&](const miqp::Fixes& fixes) {
     ++solves;
-    return warm.solve(sep, f, nullptr);
+    return warm.solve(sep, fixes, nullptr);
   };
   const solver::QpResult root = warmSolve({});
   expectSameRelaxation(g, root, miqp::solveRelaxation(red, sep, {}, o.qp), "root");
