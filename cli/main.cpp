@@ -17,6 +17,17 @@ void singleThreadedBlas() {
   if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
 }
 
+// CHOLMOD's supernodal factorization opens OpenMP regions of 4 threads on large supernodes. On
+// two cores, next to the split factorizations' own two threads (solver/split_cholesky.h) and
+// the interior point's many factorizations, its workers only spin and wake (Input_wheel
+// edge-rel 0.05: 16.6 s of 114 s in the kernel). With no active parallel level every region
+// runs on its caller's thread: 114.2 -> 102.5 s, the same result. (The CLI's own choice: the
+// library does not change a process-wide setting of its callers.)
+void noOpenMpTeams() {
+  using SetLevels = void (*)(int);
+  if (auto f = reinterpret_cast<SetLevels>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"))) f(0);
+}
+
 // Freed memory stays in the heap for the next stage instead of going back to the kernel: on
 // this VM every first touch of a fresh page is a costly fault (20% of `rmiq param` botijo in
 // the kernel). Measured with `rmiq remesh M --edge-rel 0.05`: botijo relaxed 1.10-1.33 ->
@@ -32,6 +43,7 @@ void keepFreedMemory() {
 
 int main(int argc, char** argv) {
   singleThreadedBlas();
+  noOpenMpTeams();
   keepFreedMemory();
   CLI::App app{"rmiq: reliable quad meshing with integer-grid maps (Bommes et al. 2013)"};
   app.require_subcommand(1);
