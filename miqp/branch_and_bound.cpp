@@ -594,9 +594,10 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     return a;
   };
   // Its second part: no valid map, or a poor one (see poorAreaRatio), with them: again with the
-  // scale's own separators (MiqpOptions::separatorsAt), a search with the scale's budget (the
-  // rounding alone can be poor where the search is not: face edge-rel 0.2 at scale 2, 1876
-  // quads by the rounding, 148 after the search); the map of less area is kept.
+  // scale's own separators (MiqpOptions::separatorsAt), the rounding and its fallbacks, and
+  // after a poor map a search with the scale's node budget (the rounding alone can be poor
+  // where the search is not: face edge-rel 0.2 at scale 2, 1876 quads by the rounding, 148
+  // after the search); the map of less area is kept.
   // The ladder runs it when it takes the attempt (not ahead on the second thread, where a
   // separator stage could not be cancelled once scale 1 succeeds).
   auto ownSeparators = [&](Attempt& a) {
@@ -611,11 +612,15 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     o.roundingMinRelaxations = 0;
     if (o.log)
       o.log(std::string(f.result.best.valid ? "a poor" : "no valid") +
-            " map with the starting scale's separators: searching again with the " +
+            " map with the starting scale's separators: " +
+            (f.result.best.valid ? "searching" : "rounding") + " again with the " +
             std::to_string(own->size()) + " of this scale");
     ++a.stats.ownSeparatorRetries;
+    // Nodes only after a poor map: without any map the search rarely finds a first one that
+    // the rounding and its fallbacks did not, and spent the scale's time on it (plane_holes).
     const auto [nodes, time] = budgetOf(f.k, a.cheap);
-    SearchResult again = search(f.problem, *own, o, nodes, time, a.stats, t0, nullptr);
+    SearchResult again =
+        search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats, t0, nullptr);
     const double againArea = areaOf(f.problem, again);
     if (againArea < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
       f.result = std::move(again);

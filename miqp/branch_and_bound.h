@@ -82,7 +82,8 @@ struct MiqpOptions {
   // scale 2's own relaxation valid there, 148 quads). They also keep the cones from meeting
   // where the finer grid's own rows do not (botijo 0.05: valid at 1.41 with them, not
   // without). So a scale whose search finds no valid map with them, or a poor one (see
-  // poorAreaRatio), is searched again with these, and the valid map of less area is kept.
+  // poorAreaRatio), is rounded again with these (after a poor map also searched), and the valid
+  // map of less area is kept.
   // Called on the thread that called solveIntegerGridMap.
   std::function<std::optional<std::vector<solver::LinearRow>>(double scale)> separatorsAt;
   std::function<void(const std::string&)>
@@ -102,7 +103,7 @@ struct MiqpStats {
   double rootBound = 0;  // E4 of the relaxation at scale 1
   double firstIncumbentSeconds = -1, seconds = 0;
   int scaleSteps = 0;           // 2^(k/2) is the scale of the result (1 = the requested size)
-  int ownSeparatorRetries = 0;  // scales searched again with their own separators
+  int ownSeparatorRetries = 0;  // scales rounded or searched again with their own separators
   // Relaxations solved from kept states (MiqpOptions::warmStarts), and of those the ones that
   // started from a state with rows (not from the unconstrained minimizer).
   Index warmStartRelaxations = 0, warmStarted = 0;

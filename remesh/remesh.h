@@ -81,7 +81,7 @@ struct RemeshOptions {
   // miqp::SeparatorStageOptions::diagonalThreshold, off by default)
   double diagonalSeparators = std::numeric_limits<double>::infinity();
   // A larger scale of the first attempt's ladder (not of the attempts after folds) that has no
-  // valid map with the starting scale's separators, or a stretched one, is searched again with
+  // valid map with the starting scale's separators, or a stretched one, is rounded again with
   // those of its own relaxation (miqp::MiqpOptions::separatorsAt), for M_- up to this many
   // vertices (each costs a separator stage: Input_wheel's, 1070 vertices, take 1-40 s).
   bool separatorsPerScale = true;
