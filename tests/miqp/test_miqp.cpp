@@ -457,6 +457,36 @@ TEST(Miqp, ALargerScaleSearchesAgainWithItsOwnSeparators) {
     EXPECT_GE(rowResidual(row, s.igm.x), -1e-7);
 }
 
+// poorAreaRatio 0: every map counts as poor, so the ladder tries its larger scales, and each is
+// searched again with the rows that separatorsAt hands out (here the starting scale's own, so
+// the second search repeats the first and keeps its map). After a poor map that second search
+// has the scale's node budget, not the rounding alone (face edge-rel 0.2: 1876 quads by the
+// rounding at scale 2, 148 after the search).
+TEST(Miqp, APoorMapIsSearchedAgainWithTheScalesOwnSeparators) {
+  miqp::MiqpOptions o = fastOptions();
+  o.timeLimit = 1000;  // the searches end on their node counts, not on time
+  o.poorAreaRatio = 0;
+  const Solved base = solve("sphere", 0.2, o);
+  ASSERT_TRUE(base.igm.valid) << base.igm.message;
+  EXPECT_EQ(base.igm.stats.ownSeparatorRetries, 0);
+  int handedOut = 0;
+  o.separatorsAt = [&](double scale) -> std::optional<std::vector<solver::LinearRow>> {
+    if (std::fabs(scale - 1) < 1e-9) return std::nullopt;
+    ++handedOut;
+    return base.sep.rows;
+  };
+  miqp::IntegerGridMap again = miqp::solveIntegerGridMap(base.m.d, base.sep.rows, o);
+  ASSERT_TRUE(again.valid) << again.message;
+  ASSERT_GE(again.stats.ownSeparatorRetries, 1);
+  EXPECT_EQ(again.stats.ownSeparatorRetries, handedOut);
+  // The same map (the repeated searches find what the first ones found), more nodes: at least
+  // two per repeated search, where the rounding alone would add one (its root).
+  EXPECT_EQ(again.problem.scale, base.igm.problem.scale);
+  EXPECT_NEAR(again.objective, base.igm.objective, 1e-9 * (1 + std::fabs(base.igm.objective)));
+  EXPECT_GE(again.stats.nodes, base.igm.stats.nodes + 2 * again.stats.ownSeparatorRetries)
+      << base.igm.stats.nodes << " nodes without the repeated searches";
+}
+
 }  // namespace
 
 // The ladder's scales 2 and 1.41 run on a second thread while scale 1 searches: the result is
