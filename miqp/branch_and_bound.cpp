@@ -617,7 +617,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
             std::to_string(own->size()) + " of this scale");
     ++a.stats.ownSeparatorRetries;
     // Nodes only after a poor map: without any map the search rarely finds a first one that
-    // the rounding and its fallbacks did not, and spent the scale's time on it (plane_holes).
+    // the rounding and its fallbacks did not, and takes the scale's time (plane_holes 0.1:
+    // 20.7 s with nodes there, 19.0 s without, the same 27793 quads).
     const auto [nodes, time] = budgetOf(f.k, a.cheap);
     SearchResult again =
         search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats, t0, nullptr);
