@@ -109,8 +109,9 @@ class LazyReference {
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
+// `geometryIn`: the face frames if already computed (the sharp-edge test's); taken by the run.
 RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyReference& reference,
-                        const RemeshOptions& opt,
+                        std::unique_ptr<field::FieldGeometry>& geometryIn, const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
   RemeshStats& st = out.stats;
@@ -124,7 +125,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   // The face frames of these three stages, computed once and freed before the relaxed stage
   // (igea: 40 MB).
   auto geometry = timer.run("geometry", [&] {
-    return std::make_unique<field::FieldGeometry>(field::computeFieldGeometry(mesh, conn));
+    return geometryIn
+               ? std::move(geometryIn)
+               : std::make_unique<field::FieldGeometry>(field::computeFieldGeometry(mesh, conn));
   });
   const field::FieldGeometry& geo = *geometry;
   const field::FeatureGraph features = timer.run("features", [&] {
@@ -495,9 +498,13 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
 // Whether the detected sharp edges are in pieces too short to be creases
 // (RemeshOptions::noisySharpFragmentation). User feature edges are left out: their open
 // polylines are meant, not noise.
-bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
+// The face frames it computes are left in `geometry` for the first run's stages 1-2 (igea:
+// 0.09 s).
+bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt,
+                      std::unique_ptr<field::FieldGeometry>& geometry) {
   const auto t0 = std::chrono::steady_clock::now();
-  const field::FieldGeometry geo = field::computeFieldGeometry(mesh, conn);  // for both
+  geometry = std::make_unique<field::FieldGeometry>(field::computeFieldGeometry(mesh, conn));
+  const field::FieldGeometry& geo = *geometry;  // for both
   const field::FeatureGraph kept = field::detectFeatures(mesh, conn, geo, opt.features);
   bool noise = false;
   if (kept.sharpEdges > 0) {  // (otherwise the runs with and without them are the same)
@@ -538,13 +545,14 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
   // the relaxed stage's test (skipNoisySharpEdges).
-  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt);
+  std::unique_ptr<field::FieldGeometry> geometry;  // for the first run, if computed here
+  bool noisy = skipsNoisySharpEdges(opt) && brokenSharpEdges(mesh, conn, opt, geometry);
   const double sharpLimit = mayDropSharpEdges(opt)
                                 ? opt.maxScaleWithFeatures * opt.miqp.problem.scale
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, conn, reference, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, reference, geometry, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -576,7 +584,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, conn, reference, o);
+    r = remeshOnce(mesh, conn, reference, geometry, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -594,7 +602,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, conn, reference, with);
+      k = remeshOnce(mesh, conn, reference, geometry, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),
