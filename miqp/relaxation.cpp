@@ -127,11 +127,17 @@ solver::QpResult solveRelaxation(const ReducedGrid& red,
   const GridProblem& g = red.problem;
   if (!red.sub.consistent) return infeasible("the equalities contradict each other");
   if (warm && !warm->enabled()) warm = nullptr;
-  solver::QuadraticProblem p;
-  p.Q = red.Q;
-  p.c = red.c;
-  if (!reducedFixes(red, fixes, p.equalities))
-    return infeasible("a fix contradicts the equalities");
+  std::vector<solver::LinearRow> fixRows;
+  if (!reducedFixes(red, fixes, fixRows)) return infeasible("a fix contradicts the equalities");
+  // The cold problem (a copy of the reduced Hessian) only for the cold path: a warm solve does
+  // not read it.
+  auto coldProblem = [&] {
+    solver::QuadraticProblem p;
+    p.Q = red.Q;
+    p.c = red.c;
+    p.equalities = fixRows;
+    return p;
+  };
   const Index F = static_cast<Index>(g.orientationFaceStart.size()) - 1;
   auto rowsOf = [&](const std::vector<char>& on) {
     std::vector<solver::LinearRow> rows = separators;
@@ -158,6 +164,7 @@ solver::QpResult solveRelaxation(const ReducedGrid& red,
   };
   if (!active)
     return warmOr(nullptr, [&] {
+      solver::QuadraticProblem p = coldProblem();
       p.inequalities = rowsOf(std::vector<char>(F, 1));
       return toFull(solver::solveQp(p, qp));
     });
@@ -172,7 +179,7 @@ solver::QpResult solveRelaxation(const ReducedGrid& red,
   for (int round = 0;; ++round) {
     const bool all = forceAll || round >= active->maxRounds;
     r = warmOr(all ? nullptr : &active->face, [&] {
-      if (!session) session.emplace(p, qp);
+      if (!session) session.emplace(coldProblem(), qp);
       return toFull(session->solve(rowsOf(all ? std::vector<char>(F, 1) : active->face)));
     });
     if (!(r.status == solver::QpStatus::Optimal ||
