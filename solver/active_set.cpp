@@ -56,10 +56,10 @@ DualActiveSet::DualActiveSet(const Eigen::MatrixXd& J0, const Vector& yFree)
       y_(yFree) {}
 
 void DualActiveSet::addRow(const LinearRow& row, bool equality) {
-  Row r{row, 0.0, equality};
+  Row r{LinearRow{{}, row.rhs}, 0.0, equality};
   // Coefficients left by cancellation (as the session's presolve): a row without any is
   // determined, and either holds or is the whole certificate of infeasibility.
-  r.row.terms.clear();
+  r.row.terms.reserve(row.terms.size());
   for (auto [k, a] : row.terms)
     if (std::fabs(a) > kEmptyCoefficient) r.row.terms.emplace_back(k, a);
   double sq = 0;
