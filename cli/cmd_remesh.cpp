@@ -78,6 +78,9 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--field", args->field, "Use this cross field (one 3D direction per face)");
   sub->add_option("--sizing", args->sizing,
                   "Per-vertex target edge lengths (one number per input vertex)");
+  sub->add_flag("!--no-local-sizing", args->options.localSizing.enabled,
+                "Keep the target edge length uniform: by default it is refined around boundary "
+                "loops (holes) too small or too close together for it");
   sub->add_option("--time-limit", args->timeLimit, "Seconds for the branch-and-bound search")
       ->capture_default_str();
   sub->add_option("--node-limit", args->options.miqp.nodeLimit, "QP relaxations in the search")
@@ -224,6 +227,14 @@ Runner addRemeshCommand(CLI::App& app) {
         std::printf(
             "  sharp features dropped: they conflicted with the map too often (scan noise), or "
             "with them the result did not verify or needed a grid over 4x finer than asked\n");
+      if (r.stats.localSizingVertices > 0)
+        std::printf(
+            "  target edge length refined around boundary loops too small or too close for %g: "
+            "down "
+            "to %g at %d of %d vertices (about %.0f quads with it)\n",
+            r.stats.uniformEdgeLength, r.stats.localSizingMinEdgeLength,
+            static_cast<int>(r.stats.localSizingVertices), static_cast<int>(r.stats.inputVertices),
+            r.stats.requestedQuads);
       if (r.stats.scale > 1)
         std::printf(
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "

@@ -216,6 +216,36 @@ TriMesh cylinder(int nu, int nv) {
   });
 }
 
+TriMesh perforatedPlate(int holes, int holeCells, int gapCells, int marginCells) {
+  const int nx = 2 * marginCells + holes * holeCells + (holes - 1) * gapCells;
+  const int ny = 2 * marginCells + holeCells;
+  const double cell = 1.0 / nx;
+  auto inHole = [&](int i, int j) {  // cell (i, j)
+    if (j < marginCells || j >= marginCells + holeCells || i < marginCells) return false;
+    const int k = i - marginCells, pitch = holeCells + gapCells;
+    return k / pitch < holes && k % pitch < holeCells;
+  };
+  TriMesh m;
+  std::vector<Index> id((nx + 1) * (ny + 1), kInvalid);
+  auto vertex = [&](int i, int j) {
+    Index& v = id[j * (nx + 1) + i];
+    if (v == kInvalid) {
+      v = m.numVertices();
+      m.positions.emplace_back(i * cell, j * cell, 0);
+    }
+    return v;
+  };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (inHole(i, j)) continue;
+      const Index a = vertex(i, j), b = vertex(i + 1, j), c = vertex(i + 1, j + 1),
+                  d = vertex(i, j + 1);
+      m.faces.push_back({a, b, c});
+      m.faces.push_back({a, c, d});
+    }
+  return m;
+}
+
 // 254 vertices, as in the paper
 TriMesh randomSphereBase() {
   return uvSphere(14, 18);
@@ -229,8 +259,9 @@ TriMesh randomSphere(std::uint64_t seed) {
 }
 
 std::vector<std::string> names() {
-  return {"sphere", "torus",    "genus3",        "cube",
-          "disk",   "cylinder", "random-sphere", "random-sphere-base"};
+  return {"sphere", "torus",         "genus3",
+          "cube",   "disk",          "cylinder",
+          "plate",  "random-sphere", "random-sphere-base"};
 }
 
 TriMesh byName(const std::string& name, std::uint64_t seed) {
@@ -240,6 +271,7 @@ TriMesh byName(const std::string& name, std::uint64_t seed) {
   if (name == "cube") return cube();
   if (name == "disk") return disk();
   if (name == "cylinder") return cylinder();
+  if (name == "plate") return perforatedPlate();
   if (name == "random-sphere") return randomSphere(seed);
   if (name == "random-sphere-base") return randomSphereBase();
   std::string all;

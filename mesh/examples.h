@@ -17,6 +17,10 @@ TriMesh genus(int holes = 3, int subdivisions = 4);
 TriMesh cube(int subdivisions = 8);          // sharp 90 degree edges, chi = 2
 TriMesh disk(int rings = 12);                // flat unit disk, chi = 1, one boundary loop
 TriMesh cylinder(int nu = 32, int nv = 16);  // open tube, chi = 0, two boundary loops
+// A flat rectangular plate with a row of `holes` square holes of `holeCells` x `holeCells`
+// grid cells, `gapCells` apart and `marginCells` from the rim (chi = 1 - holes, holes + 1
+// boundary loops): holes closer together than a coarse quad, as the windows of plane_holes.
+TriMesh perforatedPlate(int holes = 5, int holeCells = 6, int gapCells = 2, int marginCells = 6);
 // Paper Fig. 7: the connectivity of a 254-vertex sphere with every vertex placed uniformly at
 // random in the unit cube. Deterministic for a seed on every platform.
 TriMesh randomSphere(std::uint64_t seed = 1);

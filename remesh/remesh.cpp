@@ -16,7 +16,9 @@
 #include "field/singularities.h"
 #include "mesh/connectivity.h"
 #include "mesh/error.h"
+#include "mesh/meshes.h"
 #include "miqp/separator_constraints.h"
+#include "param/local_sizing.h"
 #include "refine/refine.h"
 #include "remesh/untangle.h"
 
@@ -529,18 +531,9 @@ bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const Remes
   return noise;
 }
 
-}  // namespace
-
-RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
-  if (const TriMesh* s = opt.inspectionSurface;
-      s && (s->positions.size() != mesh.positions.size() || s->faces != mesh.faces))
-    throw Error(ErrorCode::Mismatch,
-                "inspection surface: " + std::to_string(s->numVertices()) + " vertices, " +
-                    std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
-                    std::to_string(mesh.numVertices()) + " vertices, " +
-                    std::to_string(mesh.numFaces()) + " faces, the same face list)");
+// The runs with and without the detected sharp edges, at the sizing of `opt`.
+RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
   LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
-  const Connectivity conn(mesh);  // of the input, for every run
   std::string first;
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
@@ -627,6 +620,67 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     return withFeatures;
   r.stats.sharpFeaturesDropped = true;
   r.message = r.valid ? "" : r.message + " (also with sharp features: " + first + ")";
+  return r;
+}
+
+// The requested edge length before any local refinement (as stage 3 computes it).
+double uniformEdgeLength(const TriMesh& mesh, const RemeshOptions& opt) {
+  if (opt.targetQuads > 0) return std::sqrt(surfaceArea(mesh) / opt.targetQuads);
+  return opt.sizing.edgeLength > 0 ? opt.sizing.edgeLength
+                                   : opt.sizing.edgeRel * boundingBoxDiagonal(mesh.positions);
+}
+
+}  // namespace
+
+RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
+  if (const TriMesh* s = opt.inspectionSurface;
+      s && (s->positions.size() != mesh.positions.size() || s->faces != mesh.faces))
+    throw Error(ErrorCode::Mismatch,
+                "inspection surface: " + std::to_string(s->numVertices()) + " vertices, " +
+                    std::to_string(s->numFaces()) + " faces, not the input's connectivity (" +
+                    std::to_string(mesh.numVertices()) + " vertices, " +
+                    std::to_string(mesh.numFaces()) + " faces, the same face list)");
+  const Connectivity conn(mesh);  // of the input, for every run
+  // Holes smaller or closer than the requested size need a grid that resolves them. With one
+  // edge length the whole surface gets the grid of the narrowest gap wherever the map cannot
+  // stretch to fit them (plane_holes, 27 oval windows among 182 cones: 21759-27793 quads in
+  // 9-24 s at every edge-rel from 0.01 to 0.2), so the target is refined around the holes only
+  // (param/local_sizing.h). If that run fails, the uniform size follows. A per-vertex sizing of
+  // the caller is taken as it is.
+  param::LocalSizing local;
+  const double uniform = uniformEdgeLength(mesh, opt);
+  if (opt.sizing.vertexSizing.empty())
+    local = param::boundaryLoopSizing(mesh, conn, uniform, opt.localSizing);
+  const bool tryLocal = !local.vertexSizing.empty();
+  bool keptLocal = false;
+  RemeshResult r;
+  if (tryLocal) {
+    if (opt.miqp.log)
+      opt.miqp.log(
+          "holes too small or too close for the size: the target is refined around "
+          "them, down to " +
+          std::to_string(local.minEdgeLength) + " at " + std::to_string(local.refinedVertices) +
+          " vertices");
+    RemeshOptions sized = opt;
+    sized.sizing.vertexSizing = local.vertexSizing;
+    sized.targetQuads = 0;
+    std::string failed;
+    try {
+      r = remeshRuns(mesh, conn, sized);
+      keptLocal = r.valid;
+      failed = r.message;
+    } catch (const Error& e) {
+      failed = e.what();
+    }
+    if (!keptLocal && opt.miqp.log)
+      opt.miqp.log("with the target refined around the holes: " + failed +
+                   "; the uniform size follows");
+  }
+  if (!keptLocal) r = remeshRuns(mesh, conn, opt);
+  r.stats.uniformEdgeLength = opt.sizing.vertexSizing.empty() ? uniform : 0;
+  r.stats.localSizingTried = tryLocal;
+  r.stats.localSizingVertices = keptLocal ? local.refinedVertices : 0;
+  r.stats.localSizingMinEdgeLength = keptLocal ? local.minEdgeLength : 0;
   return r;
 }
 

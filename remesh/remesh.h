@@ -21,6 +21,7 @@
 #include "field/features.h"
 #include "field/singularities.h"
 #include "miqp/branch_and_bound.h"
+#include "param/local_sizing.h"
 #include "param/relaxed.h"
 #include "refine/refine.h"
 #include "separate/separators.h"
@@ -40,6 +41,10 @@ struct RemeshOptions {
   // them with sqrt(area / targetQuads).
   param::SizingOptions sizing;
   double targetQuads = 0;
+  // Without a per-vertex sizing, the target is refined around boundary loops (holes) too
+  // small or too close together for the requested size (param/local_sizing.h; stage 6 then
+  // minimizes E3). If that run gives no valid result, the uniform size follows.
+  param::LocalSizingOptions localSizing;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
@@ -158,9 +163,16 @@ struct RemeshStats {
   // scale at which stages 5-6 started (> 1: the singular vertices were too dense for the
   // requested size, SeparatorStageOptions::maxPairsPerSingular)
   double separatorStartScale = 1;
-  double requestedEdgeLength = 0;   // world units
-  double achievedEdgeLength = 0;    // mean quad edge length
-  double requestedQuads = 0;        // area / h^2
+  double requestedEdgeLength = 0;  // world units: the mean target of the faces
+  double achievedEdgeLength = 0;   // mean quad edge length
+  double requestedQuads = 0;       // area / h^2 (h: requestedEdgeLength)
+  // The edge length asked for (edge, edge-rel or quads; 0 with a per-vertex sizing), and, if
+  // the result is the run with options.localSizing, the vertices whose target it refined below
+  // that, down to this length (0: the result has the uniform target).
+  double uniformEdgeLength = 0;
+  bool localSizingTried = false;  // a run with the refined target was made (its result or not)
+  Index localSizingVertices = 0;
+  double localSizingMinEdgeLength = 0;
   Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
   Index foldedBeforeUntangling =
       0;                      // folded quads of the last attempt before untangle.h moved them

@@ -42,6 +42,10 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
   j["size"] = {{"requested_edge_length", s.requestedEdgeLength},
                {"achieved_edge_length", s.achievedEdgeLength},
                {"requested_quads", s.requestedQuads},
+               {"uniform_edge_length", s.uniformEdgeLength},
+               {"local_sizing_tried", s.localSizingTried},
+               {"local_sizing_vertices", s.localSizingVertices},
+               {"local_sizing_min_edge_length", s.localSizingMinEdgeLength},
                {"achieved_quads", r.quadCheck.quads},
                {"scale", s.scale}};
   if (!r.integerMap.uv.empty()) j["map"] = verify::toJson(r.mapCheck)["map"];

@@ -18,6 +18,7 @@
 #include "mesh/error.h"
 #include "mesh/examples.h"
 #include "mesh/topology.h"
+#include "param/local_sizing.h"
 #include "param/relaxed.h"
 #include "param/rounding.h"
 #include "remesh/remesh.h"
@@ -274,6 +275,50 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
                                   << " on the coarse";
   std::printf("[remesh] sphere, sizing 0.04 / 0.12: %d quads above, %d below (E3); %.2f s\n",
               static_cast<int>(upper), static_cast<int>(lower), x.seconds);
+}
+
+// Holes closer together than the requested size (the perforated plate: five holes 0.04 apart,
+// edge-rel 0.2 asks for quads of 0.21): by default the target is refined around them
+// (param/local_sizing.h) and the integer search minimizes E3; the result is valid with the
+// input's topology and the same as that sizing given by the caller. Without local sizing the
+// uniform size is valid too (the map stretches the strips between the square holes).
+TEST(Remesh, HolesCloserThanTheSizeGetATargetRefinedAroundThem) {
+  const TriMesh mesh = examples::perforatedPlate();
+  const Connectivity conn(mesh);
+  const remesh::RemeshOptions o = fastOptions(0.2);
+  const double h = 0.2 * boundingBoxDiagonal(mesh.positions);
+  const param::LocalSizing local = param::boundaryLoopSizing(mesh, conn, h, o.localSizing);
+  ASSERT_FALSE(local.vertexSizing.empty());
+
+  const remesh::RemeshResult d = remesh::remesh(mesh, o);
+  expectValidRemesh(mesh, d, "plate, defaults");
+  EXPECT_TRUE(d.stats.localSizingTried);
+  EXPECT_EQ(d.stats.energy, "E3");
+  EXPECT_EQ(d.stats.localSizingVertices, local.refinedVertices);
+  EXPECT_NEAR(d.stats.localSizingMinEdgeLength, local.minEdgeLength, 1e-15);
+  EXPECT_NEAR(d.stats.uniformEdgeLength, h, 1e-12);
+  EXPECT_LT(d.stats.requestedEdgeLength, h);  // the mean target of the faces
+
+  remesh::RemeshOptions given = o;
+  given.sizing.vertexSizing = local.vertexSizing;
+  const remesh::RemeshResult l = remesh::remesh(mesh, given);
+  expectValidRemesh(mesh, l, "plate, the same sizing given");
+  EXPECT_FALSE(l.stats.localSizingTried);  // a caller's sizing is taken as it is
+  EXPECT_EQ(l.stats.uniformEdgeLength, 0.0);
+  EXPECT_EQ(l.quads.numFaces(), d.quads.numFaces());
+
+  remesh::RemeshOptions uniformOnly = o;
+  uniformOnly.localSizing.enabled = false;
+  const remesh::RemeshResult u = remesh::remesh(mesh, uniformOnly);
+  expectValidRemesh(mesh, u, "plate, uniform size");
+  EXPECT_FALSE(u.stats.localSizingTried);
+  EXPECT_EQ(u.stats.localSizingVertices, 0);
+  EXPECT_EQ(u.stats.energy, "E4");
+  std::printf(
+      "[remesh] plate edge-rel 0.2: refined around the holes %d quads (scale %g, down to "
+      "%.3f at %d vertices), uniform %d (scale %g)\n",
+      static_cast<int>(d.quads.numFaces()), d.stats.scale, local.minEdgeLength,
+      static_cast<int>(local.refinedVertices), static_cast<int>(u.quads.numFaces()), u.stats.scale);
 }
 
 // Scan noise (examples::noisySphere: 544 "sharp" edges in pieces, 1.08 chain ends per sharp
