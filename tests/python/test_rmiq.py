@@ -122,6 +122,21 @@ class RemeshArrays(unittest.TestCase):
             rmiq.remesh(V, F, sizing=np.full(len(V) - 1, h))
         self.assertEqual(ctx.exception.code, 14)
 
+    def test_local_sizing_around_close_holes(self):
+        V, F = rmiq.example("plate")  # five square holes 0.04 apart, 6 boundary loops
+        refined = rmiq.remesh(V, F, edge_rel=0.2, time_limit=5)
+        uniform = rmiq.remesh(V, F, edge_rel=0.2, time_limit=5, local_sizing=False)
+        self.assert_valid_quads(refined, -4)
+        self.assert_valid_quads(uniform, -4)
+        size = refined.report["size"]
+        self.assertTrue(size["local_sizing_tried"])
+        self.assertGreater(size["local_sizing_vertices"], 0)
+        self.assertLess(size["local_sizing_min_edge_length"], 0.5 * size["uniform_edge_length"])
+        self.assertEqual(refined.report["energy"], "E3")
+        self.assertFalse(uniform.report["size"]["local_sizing_tried"])
+        self.assertEqual(uniform.report["size"]["local_sizing_vertices"], 0)
+        self.assertEqual(uniform.report["energy"], "E4")
+
     def test_feature_edges_are_kept(self):
         V, F = rmiq.example("torus", 1)
         # A meridian loop: the mesh edges between vertices of angle 0 around the z axis.
