@@ -532,8 +532,8 @@ bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const Remes
 }
 
 // The runs with and without the detected sharp edges, at the sizing of `opt`.
-RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, const RemeshOptions& opt) {
-  LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
+RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyReference& reference,
+                        const RemeshOptions& opt) {
   std::string first;
   RemeshResult withFeatures;
   // The sharp edges are scan noise: predicted from their pieces, or the first run stopped at
@@ -641,6 +641,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
   const Connectivity conn(mesh);  // of the input, for every run
+  LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
   // Holes smaller or closer than the requested size need a grid that resolves them. With one
   // edge length the whole surface gets the grid of the narrowest gap wherever the map cannot
   // stretch to fit them (plane_holes, 27 oval windows among 182 cones: 21759-27793 quads in
@@ -666,17 +667,27 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     sized.targetQuads = 0;
     std::string failed;
     try {
-      r = remeshRuns(mesh, conn, sized);
+      r = remeshRuns(mesh, conn, reference, sized);
       keptLocal = r.valid;
       failed = r.message;
     } catch (const Error& e) {
       failed = e.what();
     }
-    if (!keptLocal && opt.miqp.log)
-      opt.miqp.log("with the target refined around the holes: " + failed +
-                   "; the uniform size follows");
+    if (!keptLocal) {
+      if (opt.miqp.log)
+        opt.miqp.log("with the target refined around the holes: " + failed +
+                     "; the uniform size follows");
+      const std::string also = " (also with the target refined around the holes: " + failed + ")";
+      try {
+        r = remeshRuns(mesh, conn, reference, opt);
+      } catch (const Error& e) {
+        throw Error(e.code(), e.what() + also);
+      }
+      if (!r.valid) r.message += also;
+    }
+  } else {
+    r = remeshRuns(mesh, conn, reference, opt);
   }
-  if (!keptLocal) r = remeshRuns(mesh, conn, opt);
   r.stats.uniformEdgeLength = opt.sizing.vertexSizing.empty() ? uniform : 0;
   r.stats.localSizingTried = tryLocal;
   r.stats.localSizingVertices = keptLocal ? local.refinedVertices : 0;
