@@ -230,12 +230,16 @@ Runner addRemeshCommand(CLI::App& app) {
       if (r.stats.localSizingVertices > 0)
         std::printf(
             "  target edge length refined around boundary loops too small or too close for %g: "
-            "down "
-            "to %g at %d of %d vertices (about %.0f quads with it)\n",
+            "down to %g at %d of %d vertices, %g elsewhere (about %.0f quads with it)\n",
             r.stats.uniformEdgeLength, r.stats.localSizingMinEdgeLength,
             static_cast<int>(r.stats.localSizingVertices), static_cast<int>(r.stats.inputVertices),
-            r.stats.requestedQuads);
-      if (r.stats.scale > 1)
+            r.stats.localSizingBaseEdgeLength, r.stats.requestedQuads);
+      if (r.stats.scale > 1 && r.stats.localSizingVertices > 0)
+        std::printf(
+            "  that target not reachable with a valid map: grid %gx finer (about %.0f quads with "
+            "it)\n",
+            r.stats.scale, r.stats.requestedQuads);
+      else if (r.stats.scale > 1)
         std::printf(
             "  requested size not reachable with a valid map: grid %gx finer (about %.0f quads "
             "requested)\n",

@@ -688,10 +688,39 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   } else {
     r = remeshRuns(mesh, conn, reference, opt);
   }
+  // Valid only on a grid s times finer than the refined target: the ladder made the grid
+  // finer everywhere, also around the holes that the target had already resolved. Once more
+  // with the uniform part of the target s times finer and the holes' part as it was; the
+  // result with fewer quads is kept (plane_holes edge-rel 0.2: 4770 quads at scale 4 ->
+  // 1579, `--layout` 7845 at 5.66 -> 3044; at scale 2 (0.025, 0.05) the retry had more).
+  double base = uniform;
+  const double s = r.stats.scale;
+  if (keptLocal && s > opt.localSizingRetryAboveScale) {
+    param::LocalSizing again = param::boundaryLoopSizing(mesh, conn, uniform / s, opt.localSizing);
+    if (!again.vertexSizing.empty()) {
+      if (opt.miqp.log)
+        opt.miqp.log("valid at scale " + std::to_string(s) +
+                     " of the refined target: again with its uniform part " + std::to_string(s) +
+                     "x finer and the holes' part as it was");
+      RemeshOptions sized = opt;
+      sized.sizing.vertexSizing = again.vertexSizing;
+      sized.targetQuads = 0;
+      try {
+        RemeshResult a = remeshRuns(mesh, conn, reference, sized);
+        if (a.valid && a.quads.numFaces() < r.quads.numFaces()) {
+          r = std::move(a);
+          local = std::move(again);
+          base = uniform / s;
+        }
+      } catch (const Error&) {  // the first valid result stands
+      }
+    }
+  }
   r.stats.uniformEdgeLength = opt.sizing.vertexSizing.empty() ? uniform : 0;
   r.stats.localSizingTried = tryLocal;
   r.stats.localSizingVertices = keptLocal ? local.refinedVertices : 0;
   r.stats.localSizingMinEdgeLength = keptLocal ? local.minEdgeLength : 0;
+  r.stats.localSizingBaseEdgeLength = keptLocal ? base : 0;
   return r;
 }
 

@@ -45,6 +45,10 @@ struct RemeshOptions {
   // small or too close together for the requested size (param/local_sizing.h; stage 6 then
   // minimizes E3). If that run gives no valid result, the uniform size follows.
   param::LocalSizingOptions localSizing;
+  // ... and when that result needs a grid more than this many times finer than its target,
+  // once more with the target's uniform part that much finer (the holes' part as it was); the
+  // result with fewer quads is returned.
+  double localSizingRetryAboveScale = 2.0;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
@@ -173,6 +177,9 @@ struct RemeshStats {
   bool localSizingTried = false;  // a run with the refined target was made (its result or not)
   Index localSizingVertices = 0;
   double localSizingMinEdgeLength = 0;
+  // ... and its target away from the loops: uniformEdgeLength, or that / scale after the retry
+  // of RemeshOptions::localSizingRetryAboveScale.
+  double localSizingBaseEdgeLength = 0;
   Index placementWalkFailures = 0;  // quad vertices whose walk to the input surface ended early
   Index foldedBeforeUntangling =
       0;                      // folded quads of the last attempt before untangle.h moved them

@@ -46,6 +46,7 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                {"local_sizing_tried", s.localSizingTried},
                {"local_sizing_vertices", s.localSizingVertices},
                {"local_sizing_min_edge_length", s.localSizingMinEdgeLength},
+               {"local_sizing_base_edge_length", s.localSizingBaseEdgeLength},
                {"achieved_quads", r.quadCheck.quads},
                {"scale", s.scale}};
   if (!r.integerMap.uv.empty()) j["map"] = verify::toJson(r.mapCheck)["map"];

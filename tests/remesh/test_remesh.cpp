@@ -299,6 +299,18 @@ TEST(Remesh, HolesCloserThanTheSizeGetATargetRefinedAroundThem) {
   EXPECT_NEAR(d.stats.uniformEdgeLength, h, 1e-12);
   EXPECT_LT(d.stats.requestedEdgeLength, h);  // the mean target of the faces
 
+  EXPECT_NEAR(d.stats.localSizingBaseEdgeLength, h, 1e-12);
+  // The retry at a finer uniform part (after a result at scale > localSizingRetryAboveScale)
+  // replaces the result only with fewer quads: at scale 1 it is the same run.
+  remesh::RemeshOptions always = o;
+  always.localSizingRetryAboveScale = 0;
+  const remesh::RemeshResult a = remesh::remesh(mesh, always);
+  expectValidRemesh(mesh, a, "plate, retried");
+  ASSERT_EQ(d.stats.scale, 1.0);
+  EXPECT_EQ(a.quads.numFaces(), d.quads.numFaces());
+  EXPECT_NEAR(a.stats.localSizingBaseEdgeLength, h, 1e-12);
+  EXPECT_EQ(a.stats.localSizingVertices, local.refinedVertices);
+
   remesh::RemeshOptions given = o;
   given.sizing.vertexSizing = local.vertexSizing;
   const remesh::RemeshResult l = remesh::remesh(mesh, given);
