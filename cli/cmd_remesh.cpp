@@ -234,6 +234,11 @@ Runner addRemeshCommand(CLI::App& app) {
             r.stats.uniformEdgeLength, r.stats.localSizingMinEdgeLength,
             static_cast<int>(r.stats.localSizingVertices), static_cast<int>(r.stats.inputVertices),
             r.stats.localSizingBaseEdgeLength, r.stats.requestedQuads);
+      if (r.stats.localSizingTried && r.stats.localSizingVertices == 0)
+        std::printf(
+            "  the target refined around boundary loops too small or too close for %g gave no "
+            "valid result: this one has the uniform size\n",
+            r.stats.uniformEdgeLength);
       if (r.stats.scale > 1 && r.stats.localSizingVertices > 0)
         std::printf(
             "  that target not reachable with a valid map: grid %gx finer (about %.0f quads with "
