@@ -4,8 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <queue>
+
+#include "mesh/union_find.h"
 
 namespace rmiq::param {
 namespace {
@@ -20,17 +21,11 @@ struct BoundaryLoops {
 
 BoundaryLoops findLoops(const TriMesh& mesh, const Connectivity& conn) {
   const Index nv = mesh.numVertices();
-  std::vector<Index> parent(nv);
-  std::iota(parent.begin(), parent.end(), Index{0});
-  auto find = [&](Index v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
+  UnionFind sets(nv);
   for (Index e = 0; e < conn.numEdges(); ++e) {
     if (!conn.isBoundaryEdge(e)) continue;
     const Index h = conn.edgeHalfedge(e);
-    const Index a = find(conn.from(h)), b = find(conn.to(h));
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    sets.unite(conn.from(h), conn.to(h));
   }
   BoundaryLoops out;
   out.vertexLoop.assign(nv, kInvalid);
@@ -38,7 +33,7 @@ BoundaryLoops findLoops(const TriMesh& mesh, const Connectivity& conn) {
   for (Index e = 0; e < conn.numEdges(); ++e) {
     if (!conn.isBoundaryEdge(e)) continue;
     const Index h = conn.edgeHalfedge(e);
-    const Index r = find(conn.from(h));
+    const Index r = sets.find(conn.from(h));
     if (rootLoop[r] == kInvalid) {
       rootLoop[r] = static_cast<Index>(out.perimeter.size());
       out.perimeter.push_back(0);
