@@ -281,7 +281,8 @@ TEST(Remesh, NonUniformSizingUsesE3AndFollowsTheSizing) {
 // edge-rel 0.2 asks for quads of 0.21): by default the target is refined around them
 // (param/local_sizing.h) and the integer search minimizes E3; the result is valid with the
 // input's topology and the same as that sizing given by the caller. Without local sizing the
-// uniform size is valid too (the map stretches the strips between the square holes).
+// uniform size is valid too (the map stretches the strips between the square holes), and it
+// is the result when the refined run has none.
 TEST(Remesh, HolesCloserThanTheSizeGetATargetRefinedAroundThem) {
   const TriMesh mesh = examples::perforatedPlate();
   const Connectivity conn(mesh);
@@ -326,6 +327,18 @@ TEST(Remesh, HolesCloserThanTheSizeGetATargetRefinedAroundThem) {
   EXPECT_FALSE(u.stats.localSizingTried);
   EXPECT_EQ(u.stats.localSizingVertices, 0);
   EXPECT_EQ(u.stats.energy, "E4");
+  // A refined run without a valid result (here: its map would need more quads than the
+  // budget allows, about 87 against the uniform size's 7 at scale 1) gives way to the uniform
+  // size.
+  remesh::RemeshOptions budget = o;
+  budget.miqp.maxQuads = 50;
+  const remesh::RemeshResult b = remesh::remesh(mesh, budget);
+  expectValidRemesh(mesh, b, "plate, refined run over the quad budget");
+  EXPECT_TRUE(b.stats.localSizingTried);
+  EXPECT_EQ(b.stats.localSizingVertices, 0);
+  EXPECT_EQ(b.stats.localSizingBaseEdgeLength, 0.0);
+  EXPECT_EQ(b.stats.energy, "E4");
+  EXPECT_EQ(b.quads.numFaces(), u.quads.numFaces());
   std::printf(
       "[remesh] plate edge-rel 0.2: refined around the holes %d quads (scale %g, down to "
       "%.3f at %d vertices), uniform %d (scale %g)\n",
