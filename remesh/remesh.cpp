@@ -430,6 +430,20 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
                    std::to_string(st.scale) + ": " + std::to_string(out.quads.numFaces()) +
                    " quads, " + std::to_string(st.foldedBeforeUntangling) +
                    " folded before untangling; " + (out.valid ? "valid" : out.message));
+    // The first attempt that failed only by folded or flipped quads: where they are, for a
+    // run with the target refined there (remesh()).
+    if (!out.valid && st.foldedAt.empty() && out.mapCheck.valid && ex.stats.complete() &&
+        out.quadCheck.topologyMatches && !out.quadCheck.badQuads.empty() &&
+        out.quadCheck.reasons.size() == static_cast<size_t>((out.quadCheck.foldedQuads > 0) +
+                                                            (out.quadCheck.flippedQuads > 0))) {
+      for (Index f : out.quadCheck.badQuads) {
+        Vec3 c = Vec3::Zero();
+        for (Index i = 0; i < out.quads.degree(f); ++i)
+          c += out.quads.positions[out.quads.face(f)[i]] / out.quads.degree(f);
+        st.foldedAt.push_back(c);
+      }
+      st.foldedAtScale = st.scale;
+    }
     if (!out.mapCheck.valid) break;
     // Grid lines closing after 2 units around a handle (two edges between the same two grid
     // points): the same scale again with each such loop at least 3 units long. A result valid
@@ -488,6 +502,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     out = std::move(*sheetResult);
     st.stageSeconds = std::move(now.stageSeconds);
     st.attempts = now.attempts, st.gridLoopRows = now.gridLoopRows;
+    st.foldedAt = std::move(now.foldedAt), st.foldedAtScale = now.foldedAtScale;
     st.scaleLimitReached = false;
     if (opt.miqp.log)
       opt.miqp.log("the result with sheets at scale " + std::to_string(st.scale) + " is kept (" +
@@ -716,6 +731,49 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
       }
     }
   }
+  // A few quads folded or flipped at some scale, and the attempts after it went to a grid at
+  // least twice as fine everywhere: once more with the target refined around those quads only.
+  bool foldRefined = false;
+  if (opt.refineAroundFolds && r.valid && !r.stats.foldedAt.empty() &&
+      static_cast<Index>(r.stats.foldedAt.size()) <= opt.foldRefinementMaxQuads &&
+      r.stats.scale >= 2 * r.stats.foldedAtScale * (1 - 1e-9)) {
+    // The target of the run that gave r, per vertex.
+    std::vector<double> target = !opt.sizing.vertexSizing.empty() ? opt.sizing.vertexSizing
+                                 : keptLocal                      ? local.vertexSizing
+                                             : std::vector<double>(mesh.numVertices(), uniform);
+    if (keptLocal && base != uniform)  // after the retry above: its sizing
+      target = param::boundaryLoopSizing(mesh, conn, base, opt.localSizing).vertexSizing;
+    if (target.size() == static_cast<size_t>(mesh.numVertices())) {
+      std::vector<double> refinedTarget = target;
+      for (const Vec3& p : r.stats.foldedAt) {
+        Index nearest = 0;
+        for (Index v = 1; v < mesh.numVertices(); ++v)
+          if ((mesh.positions[v] - p).squaredNorm() < (mesh.positions[nearest] - p).squaredNorm())
+            nearest = v;
+        const double there = target[nearest] / (2 * r.stats.foldedAtScale);
+        for (Index v = 0; v < mesh.numVertices(); ++v)
+          refinedTarget[v] = std::min(
+              refinedTarget[v], there + opt.foldRefinementGrowth * (mesh.positions[v] - p).norm());
+      }
+      if (opt.miqp.log)
+        opt.miqp.log(std::to_string(r.stats.foldedAt.size()) + " quads folded at scale " +
+                     std::to_string(r.stats.foldedAtScale) + ", valid at " +
+                     std::to_string(r.stats.scale) +
+                     ": again with the target refined around them only");
+      RemeshOptions sized = opt;
+      sized.sizing.vertexSizing = std::move(refinedTarget);
+      sized.targetQuads = 0;
+      try {
+        RemeshResult a = remeshRuns(mesh, conn, reference, sized);
+        if (a.valid && a.quads.numFaces() < r.quads.numFaces()) {
+          r = std::move(a);
+          foldRefined = true;
+        }
+      } catch (const Error&) {  // the first valid result stands
+      }
+    }
+  }
+  r.stats.foldRefined = foldRefined;
   r.stats.uniformEdgeLength = opt.sizing.vertexSizing.empty() ? uniform : 0;
   r.stats.localSizingTried = tryLocal;
   r.stats.localSizingVertices = keptLocal ? local.refinedVertices : 0;

@@ -49,6 +49,15 @@ struct RemeshOptions {
   // once more with the target's uniform part that much finer (the holes' part as it was); the
   // result with fewer quads is returned.
   double localSizingRetryAboveScale = 2.0;
+  // A valid result whose first attempt failed only by a few folded or flipped quads (at most
+  // foldRefinementMaxQuads) and that took a grid at least twice as fine as that attempt's is
+  // tried once more with the target refined around those quads only: there it is half the
+  // failed attempt's grid, growing by foldRefinementGrowth per unit of distance; the result with
+  // fewer quads is returned (deckel edge-rel 0.1: one quad flipped over a thin rim at scale 2,
+  // then 2939 quads at scale 4 -> ...).
+  bool refineAroundFolds = true;
+  Index foldRefinementMaxQuads = 16;
+  double foldRefinementGrowth = 0.5;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
@@ -192,7 +201,12 @@ struct RemeshStats {
   bool onInspectionSurface = false;  // quads placed and checked on options.inspectionSurface
   Index gridLoopRows = 0;  // rows making handle loops at least RemeshOptions::minGridLoopUnits long
   int attempts = 0;        // stage 6-9 runs (more than 1: the quads folded on the surface)
-  double scale = 1;        // 2^k of the primal heuristic (1 = the requested size)
+  // The centroids of the folded or flipped quads of the first attempt that failed only by
+  // them, and its scale (empty, 0: none did).
+  std::vector<Vec3> foldedAt;
+  double foldedAtScale = 0;
+  bool foldRefined = false;  // the result is the run with the target refined around foldedAt
+  double scale = 1;          // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 

@@ -249,7 +249,7 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
     }
     r.sjMin = std::min(r.sjMin, sj);
     sjSum += sj;
-    if (sj <= 0) ++r.foldedQuads;
+    if (sj <= 0) ++r.foldedQuads, r.badQuads.push_back(f);
   }
   r.sjMean = r.quads ? sjSum / r.quads : 0;
   r.angleDevMeanDeg = corners ? devSum / corners : 0;
@@ -277,6 +277,10 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
       if (q.degree(f) == 4) flipped[f] = quadAgainstSurface(q, f, refBvh, refDiag);
     });
     r.flippedQuads = static_cast<Index>(std::count(flipped.begin(), flipped.end(), 1));
+    for (Index f = 0; f < q.numFaces(); ++f)
+      if (flipped[f]) r.badQuads.push_back(f);
+    std::sort(r.badQuads.begin(), r.badQuads.end());
+    r.badQuads.erase(std::unique(r.badQuads.begin(), r.badQuads.end()), r.badQuads.end());
 
     // Two-sided sampled distances.
     std::vector<Triangle3> qTris = fanTriangles(q);

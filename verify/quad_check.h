@@ -35,6 +35,8 @@ struct QuadCheckReport {
   // quality (quads only): scaled Jacobian per corner, min over the quad
   double sjMin = 0, sjMean = 0;
   Index foldedQuads = 0;  // SJ <= 0 at some corner
+  // The folded quads, and with a reference also the flipped ones, ascending (each once).
+  std::vector<Index> badQuads;
   double angleDevMeanDeg = 0, angleDevMaxDeg = 0;
   double edgeLengthMean = 0, edgeLengthCv = 0;
   // reference (only when a reference mesh is given)
