@@ -734,7 +734,8 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // A few quads folded or flipped at some scale, and the attempts after it went to a grid at
   // least twice as fine everywhere: once more with the target refined around those quads only.
   bool foldRefined = false;
-  if (opt.refineAroundFolds && r.valid && !r.stats.foldedAt.empty() &&
+  // (Not on an inspection surface: the quads are placed on other positions than the input's.)
+  if (opt.refineAroundFolds && !opt.inspectionSurface && r.valid && !r.stats.foldedAt.empty() &&
       static_cast<Index>(r.stats.foldedAt.size()) <= opt.foldRefinementMaxQuads &&
       r.stats.scale >= 2 * r.stats.foldedAtScale * (1 - 1e-9)) {
     // The target of the run that gave r, per vertex.

@@ -12,11 +12,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <string>
 
 #include "mesh/error.h"
 #include "mesh/examples.h"
+#include "mesh/io.h"
+#include "mesh/prepare.h"
 #include "mesh/topology.h"
 #include "param/local_sizing.h"
 #include "param/relaxed.h"
@@ -344,6 +347,41 @@ TEST(Remesh, HolesCloserThanTheSizeGetATargetRefinedAroundThem) {
       "%.3f at %d vertices), uniform %d (scale %g)\n",
       static_cast<int>(d.quads.numFaces()), d.stats.scale, local.minEdgeLength,
       static_cast<int>(local.refinedVertices), static_cast<int>(u.quads.numFaces()), u.stats.scale);
+}
+
+// deckel (../shared, skipped when absent) at edge-rel 0.1: a few quads fold or flip at one
+// scale (one over a thin rim at scale 2, measured) and the uniform ladder then needs a grid
+// twice as fine everywhere (2939 quads at scale 4). With the target refined around those
+// quads only, the result must be valid, of the input's topology, with fewer quads. Where
+// another machine's last bits give no such attempt, the test says so and skips.
+TEST(Remesh, AFewFoldedQuadsGetATargetRefinedAroundThemOnly) {
+  const std::string path = std::string(RMIQ_SHARED_DIR) + "/meshes/deckel_input.off";
+  if (!std::ifstream(path)) GTEST_SKIP() << path << " not found";
+  const PreparedMesh prepared = prepareTriMesh(readMeshFile(path));
+  remesh::RemeshOptions o = remesh::frontEndDefaults();
+  o.sizing.edgeRel = 0.1;
+  o.miqp.timeLimit = 30;  // as `rmiq remesh` (some of its searches stop on time)
+  remesh::RemeshOptions off = o;
+  off.refineAroundFolds = false;
+  const remesh::RemeshResult u = remesh::remesh(prepared.mesh, off);
+  ASSERT_TRUE(u.valid) << u.message;
+  EXPECT_FALSE(u.stats.foldRefined);
+  if (u.stats.foldedAt.empty() ||
+      static_cast<Index>(u.stats.foldedAt.size()) > o.foldRefinementMaxQuads ||
+      u.stats.scale < 2 * u.stats.foldedAtScale)
+    GTEST_SKIP() << "no attempt failed by a few folded quads before a grid twice as fine ("
+                 << u.stats.foldedAt.size() << " quads at scale " << u.stats.foldedAtScale
+                 << ", valid at " << u.stats.scale << ")";
+  const remesh::RemeshResult r = remesh::remesh(prepared.mesh, o);
+  expectValidRemesh(prepared.mesh, r, "deckel 0.1, refined around the folds");
+  EXPECT_LE(r.quads.numFaces(), u.quads.numFaces());
+  EXPECT_EQ(r.stats.foldRefined, r.quads.numFaces() < u.quads.numFaces());
+  EXPECT_EQ(r.stats.energy, r.stats.foldRefined ? "E3" : u.stats.energy);
+  std::printf(
+      "[remesh] deckel 0.1: %d quads folded at scale %g, valid at %g with %d quads; "
+      "refined around them: %d quads (scale %g)\n",
+      static_cast<int>(u.stats.foldedAt.size()), u.stats.foldedAtScale, u.stats.scale,
+      static_cast<int>(u.quads.numFaces()), static_cast<int>(r.quads.numFaces()), r.stats.scale);
 }
 
 // Scan noise (examples::noisySphere: 544 "sharp" edges in pieces, 1.08 chain ends per sharp

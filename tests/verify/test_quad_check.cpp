@@ -62,6 +62,12 @@ TEST(QuadCheck, FoldedQuad) {
   const auto r = checkQuadMesh(q, nullptr, fast());
   EXPECT_FALSE(r.valid);
   EXPECT_GE(r.foldedQuads, 1);
+  // badQuads lists exactly the folded ones: those with a corner of scaled Jacobian <= 0.
+  EXPECT_EQ(static_cast<Index>(r.badQuads.size()), r.foldedQuads);
+  for (Index f = 0; f < q.numFaces(); ++f)
+    EXPECT_EQ(std::count(r.badQuads.begin(), r.badQuads.end(), f),
+              verify::quadScaledJacobian(q, f) <= 0 ? 1 : 0)
+        << f;
 }
 
 TEST(QuadCheck, FlippedAgainstReference) {
@@ -75,6 +81,8 @@ TEST(QuadCheck, FlippedAgainstReference) {
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.flippedQuads, q.numFaces());
   EXPECT_EQ(r.foldedQuads, 0);  // convex, only mirrored: only the reference sees it
+  ASSERT_EQ(static_cast<Index>(r.badQuads.size()), q.numFaces());  // each once, ascending
+  for (Index f = 0; f < q.numFaces(); ++f) EXPECT_EQ(r.badQuads[f], f);
 }
 
 TEST(QuadCheck, NonQuadNonManifoldAndTopologyMismatch) {
