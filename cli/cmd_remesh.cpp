@@ -78,6 +78,9 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--field", args->field, "Use this cross field (one 3D direction per face)");
   sub->add_option("--sizing", args->sizing,
                   "Per-vertex target edge lengths (one number per input vertex)");
+  sub->add_flag("!--no-fold-refinement", args->options.refineAroundFolds,
+                "When a few quads fold or flip at one scale and the result needs a grid twice "
+                "as fine, do not try the target refined around those quads only");
   sub->add_flag("!--no-local-sizing", args->options.localSizing.enabled,
                 "Keep the target edge length uniform: by default it is refined around boundary "
                 "loops (holes) too small or too close together for it");
@@ -234,6 +237,9 @@ Runner addRemeshCommand(CLI::App& app) {
             r.stats.uniformEdgeLength, r.stats.localSizingMinEdgeLength,
             static_cast<int>(r.stats.localSizingVertices), static_cast<int>(r.stats.inputVertices),
             r.stats.localSizingBaseEdgeLength, r.stats.requestedQuads);
+      if (r.stats.foldRefined)
+        std::printf("  quads folded or flipped at scale %g: the target refined around them only\n",
+                    r.stats.foldedAtScale);
       if (r.stats.localSizingTried && r.stats.localSizingVertices == 0)
         std::printf(
             "  the target refined around boundary loops too small or too close for %g gave no "

@@ -767,6 +767,8 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
       try {
         RemeshResult a = remeshRuns(mesh, conn, reference, sized);
         if (a.valid && a.quads.numFaces() < r.quads.numFaces()) {
+          a.stats.foldedAt = std::move(r.stats.foldedAt);  // the folds it was refined for
+          a.stats.foldedAtScale = r.stats.foldedAtScale;
           r = std::move(a);
           foldRefined = true;
         }

@@ -202,7 +202,7 @@ struct RemeshStats {
   Index gridLoopRows = 0;  // rows making handle loops at least RemeshOptions::minGridLoopUnits long
   int attempts = 0;        // stage 6-9 runs (more than 1: the quads folded on the surface)
   // The centroids of the folded or flipped quads of the first attempt that failed only by
-  // them, and its scale (empty, 0: none did).
+  // them, and its scale (empty, 0: none did); with foldRefined, those of the run it replaced.
   std::vector<Vec3> foldedAt;
   double foldedAtScale = 0;
   bool foldRefined = false;  // the result is the run with the target refined around foldedAt

@@ -61,6 +61,7 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                     {"folded", q.foldedQuads},
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
+  j["fold_refined"] = s.foldRefined;
   j["split_cones"] = s.splitCones;
   j["cancelled_dipoles"] = s.cancelledDipoles;
   j["cone_quarter_moves"] = s.coneQuarterMoves;
