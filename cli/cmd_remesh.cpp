@@ -81,6 +81,10 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_flag("!--no-fold-refinement", args->options.refineAroundFolds,
                 "When a few quads fold or flip at one scale and the result needs a grid twice "
                 "as fine, do not try the target refined around those quads only");
+  sub->add_option("--fold-refinement-climb", args->options.foldRefinementMinClimb,
+                  "... only when the result needs a grid at least this many times finer than the "
+                  "attempt with the folds")
+      ->capture_default_str();
   sub->add_flag("!--no-local-sizing", args->options.localSizing.enabled,
                 "Keep the target edge length uniform: by default it is refined around boundary "
                 "loops (holes) too small or too close together for it");

@@ -737,7 +737,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // (Not on an inspection surface: the quads are placed on other positions than the input's.)
   if (opt.refineAroundFolds && !opt.inspectionSurface && r.valid && !r.stats.foldedAt.empty() &&
       static_cast<Index>(r.stats.foldedAt.size()) <= opt.foldRefinementMaxQuads &&
-      r.stats.scale >= 2 * r.stats.foldedAtScale * (1 - 1e-9)) {
+      r.stats.scale >= opt.foldRefinementMinClimb * r.stats.foldedAtScale * (1 - 1e-9)) {
     // The target of the run that gave r, per vertex.
     std::vector<double> target = !opt.sizing.vertexSizing.empty() ? opt.sizing.vertexSizing
                                  : keptLocal                      ? local.vertexSizing

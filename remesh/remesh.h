@@ -57,6 +57,7 @@ struct RemeshOptions {
   // then 2939 quads at scale 4 -> ...).
   bool refineAroundFolds = true;
   Index foldRefinementMaxQuads = 16;
+  double foldRefinementMinClimb = 2.0;  // "at least twice as fine"
   double foldRefinementGrowth = 0.5;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
