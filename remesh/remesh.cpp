@@ -663,6 +663,24 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // 9-24 s at every edge-rel from 0.01 to 0.2), so the target is refined around the holes only
   // (param/local_sizing.h). If that run fails, the uniform size follows. A per-vertex sizing of
   // the caller is taken as it is.
+  // The runs at another per-vertex target (a targetQuads would override it).
+  auto runWithSizing = [&](std::vector<double> sizing) {
+    RemeshOptions sized = opt;
+    sized.sizing.vertexSizing = std::move(sizing);
+    sized.targetQuads = 0;
+    return remeshRuns(mesh, conn, reference, sized);
+  };
+  // A further try at another target replaces the valid result `r` only when valid with fewer
+  // quads; if it throws, the first valid result stands.
+  auto fewerQuadsWith = [&](std::vector<double> sizing,
+                            const RemeshResult& r) -> std::optional<RemeshResult> {
+    try {
+      RemeshResult a = runWithSizing(std::move(sizing));
+      if (a.valid && a.quads.numFaces() < r.quads.numFaces()) return a;
+    } catch (const Error&) {
+    }
+    return std::nullopt;
+  };
   param::LocalSizing local;
   const double uniform = uniformEdgeLength(mesh, opt);
   if (opt.sizing.vertexSizing.empty())
@@ -677,12 +695,9 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
           "them, down to " +
           std::to_string(local.minEdgeLength) + " at " + std::to_string(local.refinedVertices) +
           " vertices");
-    RemeshOptions sized = opt;
-    sized.sizing.vertexSizing = local.vertexSizing;
-    sized.targetQuads = 0;
     std::string failed;
     try {
-      r = remeshRuns(mesh, conn, reference, sized);
+      r = runWithSizing(local.vertexSizing);
       keptLocal = r.valid;
       failed = r.message;
     } catch (const Error& e) {
@@ -717,17 +732,10 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
         opt.miqp.log("valid at scale " + std::to_string(s) +
                      " of the refined target: again with its uniform part " + std::to_string(s) +
                      "x finer and the holes' part as it was");
-      RemeshOptions sized = opt;
-      sized.sizing.vertexSizing = again.vertexSizing;
-      sized.targetQuads = 0;
-      try {
-        RemeshResult a = remeshRuns(mesh, conn, reference, sized);
-        if (a.valid && a.quads.numFaces() < r.quads.numFaces()) {
-          r = std::move(a);
-          local = std::move(again);
-          base = uniform / s;
-        }
-      } catch (const Error&) {  // the first valid result stands
+      if (std::optional<RemeshResult> a = fewerQuadsWith(again.vertexSizing, r)) {
+        r = std::move(*a);
+        local = std::move(again);
+        base = uniform / s;
       }
     }
   }
@@ -738,12 +746,11 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   if (opt.refineAroundFolds && !opt.inspectionSurface && r.valid && !r.stats.foldedAt.empty() &&
       static_cast<Index>(r.stats.foldedAt.size()) <= opt.foldRefinementMaxQuads &&
       r.stats.scale >= opt.foldRefinementMinClimb * r.stats.foldedAtScale * (1 - 1e-9)) {
-    // The target of the run that gave r, per vertex.
-    std::vector<double> target = !opt.sizing.vertexSizing.empty() ? opt.sizing.vertexSizing
-                                 : keptLocal                      ? local.vertexSizing
-                                             : std::vector<double>(mesh.numVertices(), uniform);
-    if (keptLocal && base != uniform)  // after the retry above: its sizing
-      target = param::boundaryLoopSizing(mesh, conn, base, opt.localSizing).vertexSizing;
+    // The target of the run that gave r, per vertex (`local` is the retry's after a retry).
+    const std::vector<double> target = !opt.sizing.vertexSizing.empty() ? opt.sizing.vertexSizing
+                                       : keptLocal
+                                           ? local.vertexSizing
+                                           : std::vector<double>(mesh.numVertices(), uniform);
     if (target.size() == static_cast<size_t>(mesh.numVertices())) {
       std::vector<double> refinedTarget = target;
       for (const Vec3& p : r.stats.foldedAt) {
@@ -761,18 +768,11 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                      std::to_string(r.stats.foldedAtScale) + ", valid at " +
                      std::to_string(r.stats.scale) +
                      ": again with the target refined around them only");
-      RemeshOptions sized = opt;
-      sized.sizing.vertexSizing = std::move(refinedTarget);
-      sized.targetQuads = 0;
-      try {
-        RemeshResult a = remeshRuns(mesh, conn, reference, sized);
-        if (a.valid && a.quads.numFaces() < r.quads.numFaces()) {
-          a.stats.foldedAt = std::move(r.stats.foldedAt);  // the folds it was refined for
-          a.stats.foldedAtScale = r.stats.foldedAtScale;
-          r = std::move(a);
-          foldRefined = true;
-        }
-      } catch (const Error&) {  // the first valid result stands
+      if (std::optional<RemeshResult> a = fewerQuadsWith(std::move(refinedTarget), r)) {
+        a->stats.foldedAt = std::move(r.stats.foldedAt);  // the folds it was refined for
+        a->stats.foldedAtScale = r.stats.foldedAtScale;
+        r = std::move(*a);
+        foldRefined = true;
       }
     }
   }
