@@ -216,10 +216,11 @@ Runner addRemeshCommand(CLI::App& app) {
     } else {
       const auto& q = r.quadCheck;
       std::printf("%s: %s\n", args->input.c_str(), r.valid ? "VALID" : "INVALID");
-      std::printf(
-          "  %d quads, %d irregular vertices, Hausdorff %.3g%% of the diagonal, scaled Jacobian "
-          "min %.3f\n",
-          q.quads, q.irregularInterior + q.irregularBoundary, 100 * q.hausdorffRel, q.sjMin);
+      char hausdorff[64] = "not measured";  // (an invalid result's distances are skipped)
+      if (q.distancesMeasured)
+        std::snprintf(hausdorff, sizeof hausdorff, "%.3g%% of the diagonal", 100 * q.hausdorffRel);
+      std::printf("  %d quads, %d irregular vertices, Hausdorff %s, scaled Jacobian min %.3f\n",
+                  q.quads, q.irregularInterior + q.irregularBoundary, hausdorff, q.sjMin);
       std::printf("  %d cones, M_- %d vertices, %d separators, B&B %d nodes, gap %.3g (%s)\n",
                   r.stats.cones, r.stats.decimatedVertices, r.stats.separators,
                   r.integer.stats.nodes, r.integer.gap, r.integer.stats.stop.c_str());

@@ -402,6 +402,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
+    qo.distancesOnlyIfValid = true;  // only a valid attempt is returned with its distances
     out.quadCheck = timer.run(
         "check-quads", [&] { return verify::checkQuadMesh(out.quads, reference.get(), qo); });
     st.achievedEdgeLength = meanEdgeLength(out.quads);

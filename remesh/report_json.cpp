@@ -61,6 +61,8 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                     {"folded", q.foldedQuads},
                     {"flipped", q.flippedQuads},
                     {"topology_matches", q.topologyMatches}};
+  if (q.hasReference && !q.distancesMeasured)  // an invalid result: its distances were skipped
+    j["quad_mesh"]["hausdorff_rel"] = j["quad_mesh"]["mean_distance_rel"] = nullptr;
   j["fold_refined"] = s.foldRefined;
   j["split_cones"] = s.splitCones;
   j["cancelled_dipoles"] = s.cancelledDipoles;

@@ -269,7 +269,6 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
 
     const TriangleBvh& refBvh = reference->bvh;
     const double refDiag = reference->diagonal;
-    const std::vector<Triangle3>& refTris = refBvh.triangles();
 
     // Flipped quads: vector area against the reference (pseudo-)normal at the closest point.
     std::vector<char> flipped(q.numFaces(), 0);
@@ -281,20 +280,6 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
       if (flipped[f]) r.badQuads.push_back(f);
     std::sort(r.badQuads.begin(), r.badQuads.end());
     r.badQuads.erase(std::unique(r.badQuads.begin(), r.badQuads.end()), r.badQuads.end());
-
-    // Two-sided sampled distances.
-    std::vector<Triangle3> qTris = fanTriangles(q);
-    const Index n = options.samples;
-    const auto qPts = samplePoints(qTris, referenced, n, options.seed);
-    const auto rPts =
-        samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
-    const bool qEmpty = qTris.empty();
-    const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
-    const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
-    const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
-    r.hausdorff = std::max(qr.max, rq.max);
-    r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
-    r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
   }
 
   auto require = [&](bool ok, const std::string& why) {
@@ -316,6 +301,25 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
     require(r.topologyMatches, "topology differs from the reference (" + mismatch + ")");
   }
   r.valid = r.reasons.empty();
+  // Two-sided sampled distances.
+  if (reference && (r.valid || !options.distancesOnlyIfValid)) {
+    const TriangleBvh& refBvh = reference->bvh;
+    const double refDiag = reference->diagonal;
+    const std::vector<Triangle3>& refTris = refBvh.triangles();
+    std::vector<Triangle3> qTris = fanTriangles(q);
+    const Index n = options.samples;
+    const auto qPts = samplePoints(qTris, referenced, n, options.seed);
+    const auto rPts =
+        samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
+    const bool qEmpty = qTris.empty();
+    const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
+    const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
+    const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
+    r.hausdorff = std::max(qr.max, rq.max);
+    r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
+    r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
+    r.distancesMeasured = true;
+  }
   return r;
 }
 

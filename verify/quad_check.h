@@ -20,6 +20,10 @@ struct QuadCheckOptions {
   std::uint64_t seed = 20130701;     // sampling seed
   double degenerateAreaRel = 1e-12;  // zero-area face: area below this times diag^2
   int threads = 0;                   // 0 = hardware concurrency
+  // Skip the sampled distances (2 x `samples` closest-point queries, most of the check's time:
+  // 0.2 s of a botijo attempt) when another test already failed: the remesher's attempts,
+  // where only a valid mesh is returned with its distances.
+  bool distancesOnlyIfValid = false;
 };
 
 struct QuadCheckReport {
@@ -45,6 +49,7 @@ struct QuadCheckReport {
   Index refBoundaryLoops = 0, refComponents = 0;
   Index flippedQuads = 0;
   double hausdorff = 0, hausdorffRel = 0, meanDistanceRel = 0;
+  bool distancesMeasured = false;  // false: skipped (QuadCheckOptions::distancesOnlyIfValid)
   bool topologyMatches = true;
   std::vector<std::string> topologyMismatch;
   // verdict

@@ -128,6 +128,36 @@ TEST(QuadCheck, DegenerateAndHausdorff) {
   EXPECT_TRUE(r.valid);
 }
 
+// distancesOnlyIfValid (the remesher's attempts): an invalid mesh is judged the same without
+// its sampled distances; a valid one gets exactly the distances of the full check.
+TEST(QuadCheck, DistancesOnlyIfValid) {
+  const TriMesh unit = examples::cube(1);
+  PolyMesh big = splitIntoQuads(toPolyMesh(unit));
+  for (Vec3& p : big.positions) p *= 1.1;
+  verify::QuadCheckOptions o = fast();
+  const auto full = checkQuadMesh(big, &unit, o);
+  o.distancesOnlyIfValid = true;
+  const auto lazy = checkQuadMesh(big, &unit, o);
+  ASSERT_TRUE(full.valid && lazy.valid);
+  EXPECT_TRUE(full.distancesMeasured && lazy.distancesMeasured);
+  EXPECT_EQ(lazy.hausdorff, full.hausdorff);
+  EXPECT_EQ(lazy.meanDistanceRel, full.meanDistanceRel);
+
+  PolyMesh reversed = big;  // every quad mirrored: flipped against the cube
+  for (Index f = 0; f < big.numFaces(); ++f)
+    std::reverse(reversed.corners.begin() + big.faceStart[f],
+                 reversed.corners.begin() + big.faceStart[f + 1]);
+  const auto flippedFull = checkQuadMesh(reversed, &unit, fast());
+  const auto flippedLazy = checkQuadMesh(reversed, &unit, o);
+  EXPECT_FALSE(flippedLazy.valid);
+  EXPECT_EQ(flippedLazy.reasons, flippedFull.reasons);
+  EXPECT_EQ(flippedLazy.badQuads, flippedFull.badQuads);
+  EXPECT_TRUE(flippedFull.distancesMeasured);
+  EXPECT_GT(flippedFull.hausdorff, 0.0);
+  EXPECT_FALSE(flippedLazy.distancesMeasured);
+  EXPECT_EQ(flippedLazy.hausdorff, 0.0);
+}
+
 // A quad whose centroid is as far from two opposite sheets of the surface (a plate 2 thick,
 // the centroid in its middle plane): the sum of their normals cancels, the quad's side of the
 // surface is undetermined, and it is not accepted. Closest to one sheet it is judged by that
