@@ -25,7 +25,16 @@ struct Surface {
 struct QuadScore {
   double quality = 1, energy = 0;
 };
-QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau) {
+// A quad turned against the surface (the verifier's test): below -1, and 100 more energy.
+void applySurfaceTest(const PolyMesh& q, Index f, const Surface& s, QuadScore& r) {
+  if (q.degree(f) != 4 || !verify::quadAgainstSurface(q, f, s.bvh, s.diagonal)) return;
+  r.quality = -2 + 0.5 * std::max(-1.0, std::min(1.0, r.quality));
+  r.energy += 100;
+}
+
+// Without the surface test (surfaceTest == false) the score is an upper bound: the test can only
+// lower the quality and raise the energy.
+QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau, bool surfaceTest) {
   QuadScore r;
   if (q.degree(f) != 4) return r;
   const Index* v = q.face(f);
@@ -45,11 +54,11 @@ QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau) {
   // The verifier's own function for the verdict (same formula, bit for bit); a quad shrunk to
   // almost nothing (a projection onto the closest surface vertex) counts as folded.
   r.quality = nn > s.minArea4 ? verify::quadScaledJacobian(q, f) : 0.0;
-  if (verify::quadAgainstSurface(q, f, s.bvh, s.diagonal)) {
-    r.quality = -2 + 0.5 * std::max(-1.0, std::min(1.0, r.quality));
-    r.energy += 100;
-  }
+  if (surfaceTest) applySurfaceTest(q, f, s, r);
   return r;
+}
+QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau) {
+  return quadScore(q, f, s, tau, true);
 }
 
 // Edge neighbours and faces of every vertex, and which vertices are on the boundary.
@@ -190,12 +199,21 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       for (const Vec3& c : candidates) {
         q.positions[v] = s.project(c);
         scores.clear();
-        Around a{std::numeric_limits<double>::infinity(), 0};
-        for (Index f : faceOf[v]) {
-          scores.push_back(quadScore(q, f, s, tau));
-          a.worst = std::min(a.worst, scores.back().quality), a.energy += scores.back().energy;
-        }
-        a.worst = std::min(a.worst, opt.targetQuality);
+        auto total = [&] {
+          Around a{std::numeric_limits<double>::infinity(), 0};
+          for (const QuadScore& sc : scores)
+            a.worst = std::min(a.worst, sc.quality), a.energy += sc.energy;
+          a.worst = std::min(a.worst, opt.targetQuality);
+          return a;
+        };
+        // The closest-point queries of the surface test only for a candidate whose bound
+        // (the scores without it) beats the best so far: `better` is monotone, so the choice
+        // is the same (botijo edge-rel 0.2 with 133 quads: 666 moves took 3.1 s).
+        for (Index f : faceOf[v]) scores.push_back(quadScore(q, f, s, tau, false));
+        if (!better(total(), best)) continue;
+        for (size_t k = 0; k < faceOf[v].size(); ++k)
+          applySurfaceTest(q, faceOf[v][k], s, scores[k]);
+        const Around a = total();
         if (better(a, best)) best = a, bestPos = q.positions[v], bestScores.swap(scores);
       }
       q.positions[v] = bestPos;
