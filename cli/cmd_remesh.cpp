@@ -100,6 +100,11 @@ Runner addRemeshCommand(CLI::App& app) {
                   "Cancel opposite cones (+1/4, -1/4) at most this many edges apart (0: keep "
                   "the field's cones; a --field is never changed)")
       ->capture_default_str();
+  sub->add_option("--dipole-target-fraction", args->options.dipoleTargetFraction,
+                  "... and those closer than this fraction of the target edge length (0: only "
+                  "--dipole-edges)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--max-separators", args->options.maxSeparatorPairs,
                   "... or more than this many in all")
       ->capture_default_str();

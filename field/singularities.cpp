@@ -113,6 +113,7 @@ std::vector<Index> cancelDipoles(const Connectivity& conn, const FeatureGraph& f
       // path[0] ends at b's neighbour ... path.back() ends at v: move from v towards b
       for (auto it = path.rbegin(); it != path.rend(); ++it) move(*it);
       ++s.cancelledDipoles;
+      s.longestCancelledPath = std::max(s.longestCancelledPath, length);
     }
   }
   return changed;
@@ -293,8 +294,7 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
 
 Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& conn,
                                        const FieldGeometry& geo, const FeatureGraph& features,
-                                       const CrossField& field,
-                                       const SingularityOptions& options) {
+                                       const CrossField& field, const SingularityOptions& options) {
   const Index nf = mesh.numFaces(), nv = mesh.numVertices(), nh = 3 * nf;
   RMIQ_ASSERT(static_cast<Index>(field.angle.size()) == nf);
   Singularities s;
@@ -361,8 +361,13 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
       for (Index g : cancelDipoles(conn, features, options.dipoleEdges, r, delta, planned, s))
         changed.push_back(g);
     if (!changed.empty())
-      s.smoothedFaces = resmoothAngles(mesh, conn, features, field, geo, changed,
-                                       options.smoothRings, s.angle, delta);
+      s.smoothedFaces =
+          resmoothAngles(mesh, conn, features, field, geo, changed,
+                         options.smoothRings <= 0
+                             ? 0
+                             : std::max(options.smoothRings,
+                                        options.smoothRingsFollowPath ? s.longestCancelledPath : 0),
+                         s.angle, delta);
   }
   s.quarters.assign(nv, 0);
   for (Index v = 0; v < nv; ++v) {

@@ -69,6 +69,11 @@ struct SingularityOptions {
   // (Input_wheel: 251 pairs one edge apart among 693 cones), and two cones an edge apart need
   // a grid finer than that edge before rounding can keep them apart. remesh uses 2.
   int dipoleEdges = 0;
+  // Faces re-smoothed after cancelling a dipole of a path of n edges: at least n rings around
+  // the changed edges (and smoothRings). A quarter moved along a long path with only 2 rings
+  // re-smoothed leaves the field twisting across a narrow band (botijo edge-rel 0.1, paths of
+  // up to 25 edges: 446 quads with 2 rings, 379 with 8).
+  bool smoothRingsFollowPath = true;
   bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones left
 };
 
@@ -96,6 +101,7 @@ struct Singularities {
   Index splitCones = 0;    // vertices of valence < minValence (or <= 0) whose index was moved away
   Index quarterMoves = 0;  // matchings changed by one quarter turn (edges; a path counts each)
   Index cancelledDipoles = 0;    // +1/4, -1/4 cone pairs removed (SingularityOptions::dipoleEdges)
+  int longestCancelledPath = 0;  // edges of the longest such path
   Index smoothedFaces = 0;       // faces whose angle was re-smoothed
   long quarterSum = 0;           // == 4 * chi (checked)
   long eulerCharacteristic = 0;  // V - E + F of the mesh

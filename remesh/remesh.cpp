@@ -71,6 +71,27 @@ bool skipsNoisySharpEdges(const RemeshOptions& opt) {
   return opt.skipNoisySharpEdges && mayDropSharpEdges(opt);
 }
 
+// The requested edge length before any local refinement (as stage 3 computes it).
+double uniformEdgeLength(const TriMesh& mesh, const RemeshOptions& opt) {
+  if (opt.targetQuads > 0) return std::sqrt(surfaceArea(mesh) / opt.targetQuads);
+  return opt.sizing.edgeLength > 0 ? opt.sizing.edgeLength
+                                   : opt.sizing.edgeRel * boundingBoxDiagonal(mesh.positions);
+}
+
+// The finest edge length asked for anywhere: the uniform one, or a per-vertex sizing's least.
+double smallestTarget(const TriMesh& mesh, const RemeshOptions& opt) {
+  const std::vector<double>& h = opt.sizing.vertexSizing;
+  if (opt.targetQuads > 0 || h.empty()) return uniformEdgeLength(mesh, opt);
+  return *std::min_element(h.begin(), h.end());
+}
+
+double meanEdgeLength(const TriMesh& m) {  // over the face sides (interior edges twice)
+  double sum = 0;
+  for (const auto& f : m.faces)
+    for (int i = 0; i < 3; ++i) sum += (m.positions[f[(i + 1) % 3]] - m.positions[f[i]]).norm();
+  return m.faces.empty() ? 1 : sum / (3.0 * m.faces.size());
+}
+
 double meanEdgeLength(const PolyMesh& q) {
   double sum = 0;
   Index count = 0;
@@ -145,6 +166,10 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   });
   const field::Singularities sing = timer.run("cones", [&] {
     field::SingularityOptions so = opt.singularities;
+    if (so.dipoleEdges > 0 && opt.dipoleTargetFraction > 0)
+      so.dipoleEdges = std::max<long>(
+          so.dipoleEdges,
+          std::lround(opt.dipoleTargetFraction * smallestTarget(mesh, opt) / meanEdgeLength(mesh)));
     if (!opt.userField.empty()) so.dipoleEdges = 0;  // a given field's cones are the input
     return field::computeMatchingsAndCones(mesh, conn, geo, features, cross, so);
   });
@@ -637,13 +662,6 @@ RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   r.stats.sharpFeaturesDropped = true;
   r.message = r.valid ? "" : r.message + " (also with sharp features: " + first + ")";
   return r;
-}
-
-// The requested edge length before any local refinement (as stage 3 computes it).
-double uniformEdgeLength(const TriMesh& mesh, const RemeshOptions& opt) {
-  if (opt.targetQuads > 0) return std::sqrt(surfaceArea(mesh) / opt.targetQuads);
-  return opt.sizing.edgeLength > 0 ? opt.sizing.edgeLength
-                                   : opt.sizing.edgeRel * boundingBoxDiagonal(mesh.positions);
 }
 
 }  // namespace

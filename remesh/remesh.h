@@ -82,6 +82,15 @@ struct RemeshOptions {
     s.dipoleEdges = 2;
     return s;
   }();
+  // Opposite cones closer than this fraction of the target edge length cancel too: the path
+  // limit becomes max(dipoleEdges, round(fraction x target / mean input edge length)) edges
+  // (the target: the uniform size, or the smallest of a per-vertex sizing). Cones closer than
+  // half a quad need separators and distort a coarse map; the smoothest field has the same
+  // cones at every size. Measured over 11 meshes at edge-rel 0.05, 0.1, 0.2 and `--layout`
+  // (44 runs, all valid): 0.714x the irregular vertices, 0.784x the quads, 1.10x the Hausdorff
+  // distance (face 0.2: 32 -> 6 cones, 148 -> 19 quads; igea 0.1: 20 -> 10, 192 -> 91); with
+  // 1: 0.565x, 0.763x, 1.25x. 0: only dipoleEdges.
+  double dipoleTargetFraction = 0.5;
   field::CutGraphOptions cut;
   param::RelaxedOptions relaxed;       // sizing and alpha are taken from above
   decimate::DecimateOptions decimate;  // ablations: collapses = false, splitIntegerCritical = false

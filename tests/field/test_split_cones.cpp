@@ -176,5 +176,59 @@ TEST(Dipoles, OppositeConesCloseTogetherCancelInPairs) {
   }
 }
 
+// The smoothing energy of the field: sum over interior edges of |turn against parallel
+// transport|^2, weighted as the re-smoothing weighs it (edge length^2 over the two areas).
+double turnEnergy(const Stages& st, const Singularities& s) {
+  const FieldGeometry geo = computeFieldGeometry(st.mesh, *st.conn);
+  double e = 0;
+  for (Index h = 0; h < st.conn->numHalfedges(); ++h) {
+    const Index o = st.conn->opposite(h);
+    if (o == kInvalid || o < h) continue;
+    const Index fi = Connectivity::face(h), fj = Connectivity::face(o);
+    const double x = s.angle[fi] + geo.transport[h] - s.angle[fj];
+    const double t = wrapAngle(s.matching[h] * kHalfPi - x);
+    const double len2 =
+        (st.mesh.positions[st.conn->to(h)] - st.mesh.positions[st.conn->from(h)]).squaredNorm();
+    e += 3 * len2 / (geo.area[fi] + geo.area[fj]) * t * t;
+  }
+  return e;
+}
+
+// Dipoles up to 8 edges apart (what remesh asks for at a coarse size) on genus(3), whose
+// smoothest field has cones far apart in pairs: more pairs cancel than
+// at 2 edges, and the faces re-smoothed cover at least as many rings as the longest path has
+// edges. The cones, matchings and Poincare-Hopf are the same with a 2-ring band; the field's
+// turn energy is lower with the wider band (the narrow band's field is a candidate of the wide
+// band's least squares).
+TEST(Dipoles, LongPathsAreResmoothedAlongTheirLength) {
+  const Stages st = stages(examples::genus(3), false);
+  SingularityOptions o;
+  o.minValence = 3;
+  o.dipoleEdges = 2;
+  const Singularities shortPaths =
+      computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
+  o.dipoleEdges = 8;
+  const Singularities wide = computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
+  o.smoothRingsFollowPath = false;
+  const Singularities narrow =
+      computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
+  EXPECT_GT(wide.cancelledDipoles, shortPaths.cancelledDipoles);
+  EXPECT_GT(wide.longestCancelledPath, 2);
+  EXPECT_LE(wide.longestCancelledPath, 8);
+  EXPECT_LE(shortPaths.longestCancelledPath, 2);
+  expectConsistent(st, wide, 3);
+  EXPECT_EQ(narrow.quarters, wide.quarters);
+  EXPECT_EQ(narrow.matching, wide.matching);
+  EXPECT_GT(wide.smoothedFaces, narrow.smoothedFaces);
+  const double eWide = turnEnergy(st, wide), eNarrow = turnEnergy(st, narrow);
+  EXPECT_LT(eWide, eNarrow);
+  std::printf(
+      "[dipoles] genus(3), 8 edges: %d pairs (%d at 2 edges), longest path %d; "
+      "%d faces re-smoothed (%d with 2 rings), turn energy %.4g (%.4g)\n",
+      static_cast<int>(wide.cancelledDipoles), static_cast<int>(shortPaths.cancelledDipoles),
+      wide.longestCancelledPath, static_cast<int>(wide.smoothedFaces),
+      static_cast<int>(narrow.smoothedFaces), eWide, eNarrow);
+}
+
 }  // namespace
 }  // namespace rmiq::field

@@ -137,6 +137,18 @@ class RemeshArrays(unittest.TestCase):
         self.assertEqual(uniform.report["size"]["local_sizing_vertices"], 0)
         self.assertEqual(uniform.report["energy"], "E4")
 
+    def test_close_cones_cancel_at_a_coarse_size(self):
+        V, F = rmiq.example("genus3")  # 4 opposite cone pairs closer than half of edge_rel 0.4
+        cancelled = rmiq.remesh(V, F, edge_rel=0.4, time_limit=5)
+        kept = rmiq.remesh(V, F, edge_rel=0.4, time_limit=5, dipole_target_fraction=0)
+        self.assert_valid_quads(cancelled, -4)
+        self.assert_valid_quads(kept, -4)
+        self.assertGreater(cancelled.report["cancelled_dipoles"], 0)
+        self.assertEqual(kept.report["cancelled_dipoles"], 0)
+        self.assertLess(cancelled.report["cones"], kept.report["cones"])
+        with self.assertRaises(rmiq.Error):
+            rmiq.remesh(V, F, edge_rel=0.4, dipole_target_fraction=-1)
+
     def test_feature_edges_are_kept(self):
         V, F = rmiq.example("torus", 1)
         # A meridian loop: the mesh edges between vertices of angle 0 around the z axis.

@@ -199,6 +199,40 @@ TEST(Remesh, UnreachableSizeGivesAValidMeshWithMoreQuads) {
               x.seconds);
 }
 
+// At a coarse size opposite cones closer than half the target edge length cancel
+// (RemeshOptions::dipoleTargetFraction): genus(3) at edge-rel 0.4 has 4 such pairs of its 32
+// cones. Both results are valid with the input's topology; the one with the pairs cancelled
+// has fewer cones and irregular vertices (each cone is one, Poincare-Hopf: 4 chi in quarters).
+TEST(Remesh, ConesCloserThanHalfTheTargetCancelAtCoarseSizes) {
+  const TriMesh mesh = examples::genus(3);
+  remesh::RemeshOptions o = fastOptions(0.4);
+  o.miqp.timeLimit = 10;
+  o.dipoleTargetFraction = 0;
+  const auto kept = remesh::remesh(mesh, o);
+  o.dipoleTargetFraction = 0.5;
+  const auto cancelled = remesh::remesh(mesh, o);
+  expectValidRemesh(mesh, kept, "genus3 edge-rel 0.4, the field's cones");
+  expectValidRemesh(mesh, cancelled, "genus3 edge-rel 0.4, close pairs cancelled");
+  EXPECT_EQ(kept.stats.cancelledDipoles, 0);
+  EXPECT_GT(cancelled.stats.cancelledDipoles, 0);
+  EXPECT_EQ(cancelled.stats.cones + 2 * cancelled.stats.cancelledDipoles, kept.stats.cones);
+  const auto irregular = [](const remesh::RemeshResult& r) {
+    return r.quadCheck.irregularInterior + r.quadCheck.irregularBoundary;
+  };
+  EXPECT_LT(irregular(cancelled), irregular(kept));
+  // Valence sum: sum over the vertices of (4 - valence) = 4 chi on a closed quad mesh.
+  for (const auto* r : {&kept, &cancelled}) {
+    long quarters = 0;
+    for (const auto& [valence, count] : r->quadCheck.interiorValence)
+      quarters += static_cast<long>(4 - valence) * count;
+    EXPECT_EQ(quarters, 4 * (-4));
+  }
+  std::printf("[remesh] genus3 edge-rel 0.4: %d -> %d cones, %d -> %d quads\n",
+              static_cast<int>(kept.stats.cones), static_cast<int>(cancelled.stats.cones),
+              static_cast<int>(kept.quads.numFaces()),
+              static_cast<int>(cancelled.quads.numFaces()));
+}
+
 // The paper's Fig. 7: the 254-vertex sphere with every vertex moved to a random point of the
 // unit cube (a crumpled, self-intersecting surface; about 180 cones), remeshed at edge-rel 0.05,
 // and the quad mesh "mapped back onto the sphere to better inspect the result": stages 1-7 run
