@@ -2,7 +2,6 @@
 #include "field/singularities.h"
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +10,7 @@
 
 #include "field/field_geometry.h"
 #include "mesh/error.h"
+#include "solver/cholesky.h"
 
 namespace rmiq::field {
 namespace {
@@ -261,10 +261,13 @@ Index resmoothAngles(const TriMesh& mesh, const Connectivity& conn, const Featur
   for (Index i = 0; i < n; ++i) trip.emplace_back(i, i, reg);
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-  if (solver.info() != Eigen::Success) return 0;
-  const Eigen::VectorXd d = solver.solve(b);
-  if (solver.info() != Eigen::Success || !d.allFinite()) return 0;
+  // (CHOLMOD's supernodal factorization: a band of 100k faces around long cancelled dipoles
+  // took Eigen's SimplicialLDLT 2 s on igea)
+  solver::SparseCholesky chol;
+  chol.analyzePattern(A);
+  if (!chol.factorize(A)) return 0;
+  const Eigen::VectorXd d = chol.solve(b);
+  if (!d.allFinite()) return 0;
   for (Index k = 0; k < n; ++k) {
     const Index f = freeFaces[k];
     angle[f] += d[k];
@@ -361,13 +364,12 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
       for (Index g : cancelDipoles(conn, features, options.dipoleEdges, r, delta, planned, s))
         changed.push_back(g);
     if (!changed.empty())
-      s.smoothedFaces =
-          resmoothAngles(mesh, conn, features, field, geo, changed,
-                         options.smoothRings <= 0
-                             ? 0
-                             : std::max(options.smoothRings,
-                                        options.smoothRingsFollowPath ? s.longestCancelledPath : 0),
-                         s.angle, delta);
+      s.smoothedFaces = resmoothAngles(
+          mesh, conn, features, field, geo, changed,
+          options.smoothRings <= 0 ? 0
+                                   : std::max(options.smoothRings, options.smoothRingsPerPathEdge *
+                                                                       s.longestCancelledPath),
+          s.angle, delta);
   }
   s.quarters.assign(nv, 0);
   for (Index v = 0; v < nv; ++v) {

@@ -69,11 +69,13 @@ struct SingularityOptions {
   // (Input_wheel: 251 pairs one edge apart among 693 cones), and two cones an edge apart need
   // a grid finer than that edge before rounding can keep them apart. remesh uses 2.
   int dipoleEdges = 0;
-  // Faces re-smoothed after cancelling a dipole of a path of n edges: at least n rings around
-  // the changed edges (and smoothRings). A quarter moved along a long path with only 2 rings
-  // re-smoothed leaves the field twisting across a narrow band (botijo edge-rel 0.1, paths of
-  // up to 25 edges: 446 quads with 2 rings, 379 with 8).
-  bool smoothRingsFollowPath = true;
+  // Faces re-smoothed after cancelling dipoles whose longest path has n edges: at least this
+  // many times n rings around the changed edges (and smoothRings); 0: smoothRings only. A
+  // quarter moved along a long path with a narrow band re-smoothed leaves the field twisting
+  // across the band: the relaxed map then flips triangles that need orientation rows (face
+  // `--layout`, paths of 19 edges: 2777 rows with 1 ring per edge, 800 with 4, 49 with the whole
+  // surface; 44 coarse runs of 11 meshes with 1 -> 4: 0.97x the quads, 117 -> 98 s in all).
+  int smoothRingsPerPathEdge = 4;
   bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones left
 };
 

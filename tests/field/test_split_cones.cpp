@@ -209,7 +209,7 @@ TEST(Dipoles, LongPathsAreResmoothedAlongTheirLength) {
       computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
   o.dipoleEdges = 8;
   const Singularities wide = computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
-  o.smoothRingsFollowPath = false;
+  o.smoothRingsPerPathEdge = 0;
   const Singularities narrow =
       computeMatchingsAndCones(st.mesh, *st.conn, st.features, st.field, o);
   EXPECT_GT(wide.cancelledDipoles, shortPaths.cancelledDipoles);
