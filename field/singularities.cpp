@@ -2,6 +2,7 @@
 #include "field/singularities.h"
 
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -196,6 +197,14 @@ std::vector<Index> splitCones(const Connectivity& conn, const FeatureGraph& feat
   return changed;
 }
 
+// Face rings re-smoothed: smoothRings, and around a cancelled path longer than that
+// smoothRingsPerPathEdge rings per edge of the longest one.
+int bandRings(const SingularityOptions& o, int longestPath) {
+  if (o.smoothRings <= 0) return 0;
+  if (o.smoothRingsPerPathEdge <= 0 || longestPath <= o.smoothRings) return o.smoothRings;
+  return std::max(o.smoothRings, o.smoothRingsPerPathEdge * longestPath);
+}
+
 // Least-squares re-smoothing of the angles of the faces near the changed edges, matchings fixed.
 Index resmoothAngles(const TriMesh& mesh, const Connectivity& conn, const FeatureGraph& features,
                      const CrossField& field, const FieldGeometry& geo,
@@ -261,12 +270,21 @@ Index resmoothAngles(const TriMesh& mesh, const Connectivity& conn, const Featur
   for (Index i = 0; i < n; ++i) trip.emplace_back(i, i, reg);
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  // (CHOLMOD's supernodal factorization: a band of 100k faces around long cancelled dipoles
-  // took Eigen's SimplicialLDLT 2 s on igea)
-  solver::SparseCholesky chol;
-  chol.analyzePattern(A);
-  if (!chol.factorize(A)) return 0;
-  const Eigen::VectorXd d = chol.solve(b);
+  // A band of 100k faces around long cancelled dipoles took SimplicialLDLT 2 s on igea: from
+  // 20000 faces on CHOLMOD's supernodal factorization (the small bands of short paths and split
+  // cones keep the solver, and the bits, they had).
+  Eigen::VectorXd d;
+  if (n > 20000) {
+    solver::SparseCholesky chol;
+    chol.analyzePattern(A);
+    if (!chol.factorize(A)) return 0;
+    d = chol.solve(b);
+  } else {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    if (ldlt.info() != Eigen::Success) return 0;
+    d = ldlt.solve(b);
+    if (ldlt.info() != Eigen::Success) return 0;
+  }
   if (!d.allFinite()) return 0;
   for (Index k = 0; k < n; ++k) {
     const Index f = freeFaces[k];
@@ -364,12 +382,8 @@ Singularities computeMatchingsAndCones(const TriMesh& mesh, const Connectivity& 
       for (Index g : cancelDipoles(conn, features, options.dipoleEdges, r, delta, planned, s))
         changed.push_back(g);
     if (!changed.empty())
-      s.smoothedFaces = resmoothAngles(
-          mesh, conn, features, field, geo, changed,
-          options.smoothRings <= 0 ? 0
-                                   : std::max(options.smoothRings, options.smoothRingsPerPathEdge *
-                                                                       s.longestCancelledPath),
-          s.angle, delta);
+      s.smoothedFaces = resmoothAngles(mesh, conn, features, field, geo, changed,
+                                       bandRings(options, s.longestCancelledPath), s.angle, delta);
   }
   s.quarters.assign(nv, 0);
   for (Index v = 0; v < nv; ++v) {

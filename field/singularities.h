@@ -69,8 +69,8 @@ struct SingularityOptions {
   // (Input_wheel: 251 pairs one edge apart among 693 cones), and two cones an edge apart need
   // a grid finer than that edge before rounding can keep them apart. remesh uses 2.
   int dipoleEdges = 0;
-  // Faces re-smoothed after cancelling dipoles whose longest path has n edges: at least this
-  // many times n rings around the changed edges (and smoothRings); 0: smoothRings only. A
+  // Faces re-smoothed after cancelling dipoles whose longest path has n > smoothRings edges:
+  // this many times n rings around the changed edges; 0: smoothRings only. A
   // quarter moved along a long path with a narrow band re-smoothed leaves the field twisting
   // across the band: the relaxed map then flips triangles that need orientation rows (face
   // `--layout`, paths of 19 edges: 2777 rows with 1 ring per edge, 800 with 4, 49 with the whole
