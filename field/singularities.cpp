@@ -11,7 +11,6 @@
 
 #include "field/field_geometry.h"
 #include "mesh/error.h"
-#include "solver/cholesky.h"
 
 namespace rmiq::field {
 namespace {
@@ -270,22 +269,10 @@ Index resmoothAngles(const TriMesh& mesh, const Connectivity& conn, const Featur
   for (Index i = 0; i < n; ++i) trip.emplace_back(i, i, reg);
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  // A band of 100k faces around long cancelled dipoles took SimplicialLDLT 2 s on igea: from
-  // 20000 faces on CHOLMOD's supernodal factorization (the small bands of short paths and split
-  // cones keep the solver, and the bits, they had).
-  Eigen::VectorXd d;
-  if (n > 20000) {
-    solver::SparseCholesky chol;
-    chol.analyzePattern(A);
-    if (!chol.factorize(A)) return 0;
-    d = chol.solve(b);
-  } else {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-    if (ldlt.info() != Eigen::Success) return 0;
-    d = ldlt.solve(b);
-    if (ldlt.info() != Eigen::Success) return 0;
-  }
-  if (!d.allFinite()) return 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return 0;
+  const Eigen::VectorXd d = ldlt.solve(b);
+  if (ldlt.info() != Eigen::Success || !d.allFinite()) return 0;
   for (Index k = 0; k < n; ++k) {
     const Index f = freeFaces[k];
     angle[f] += d[k];

@@ -70,12 +70,15 @@ struct SingularityOptions {
   // a grid finer than that edge before rounding can keep them apart. remesh uses 2.
   int dipoleEdges = 0;
   // Faces re-smoothed after cancelling dipoles whose longest path has n > smoothRings edges:
-  // this many times n rings around the changed edges; 0: smoothRings only. A
-  // quarter moved along a long path with a narrow band re-smoothed leaves the field twisting
-  // across the band: the relaxed map then flips triangles that need orientation rows (face
-  // `--layout`, paths of 19 edges: 2777 rows with 1 ring per edge, 800 with 4, 49 with the whole
-  // surface; 44 coarse runs of 11 meshes with 1 -> 4: 0.97x the quads, 117 -> 98 s in all).
-  int smoothRingsPerPathEdge = 4;
+  // this many times n rings around the changed edges; 0: smoothRings only. A quarter moved
+  // along a long path with a narrow band re-smoothed leaves the field twisting across the band
+  // (botijo edge-rel 0.1, paths of up to 25 edges: 446 quads with 2 rings, 379 with 8), and the
+  // relaxed map flips triangles there that need orientation rows (face `--layout`, paths of 19
+  // edges: 2777 rows with 1 ring per edge, 800 with 4, 49 with the whole surface). With 4 the
+  // sweep (78 of 78 valid either way) had 0.99x the quads of 1 but took 259 s instead of 237 s
+  // outside Input_wheel (other folds at other scales: botijo 0.1 4.1 -> 10.5 s; face --layout
+  // 4.8 -> 1.6 s), Input_wheel --layout 191 -> 250 s, and igea's band at edge-rel 0.2 took 2 s.
+  int smoothRingsPerPathEdge = 1;
   bool refuseNonPositiveValence = true;  // throw Error(Unsupported) for valence <= 0 cones left
 };
 
