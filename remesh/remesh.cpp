@@ -166,10 +166,14 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   });
   const field::Singularities sing = timer.run("cones", [&] {
     field::SingularityOptions so = opt.singularities;
-    if (so.dipoleEdges > 0 && opt.dipoleTargetFraction > 0)
-      so.dipoleEdges = std::max<long>(
-          so.dipoleEdges,
-          std::lround(opt.dipoleTargetFraction * smallestTarget(mesh, opt) / meanEdgeLength(mesh)));
+    if (so.dipoleEdges > 0 && opt.dipoleTargetFraction > 0) {
+      const double edges =
+          opt.dipoleTargetFraction * smallestTarget(mesh, opt) / meanEdgeLength(mesh);
+      // (bounded: a path has fewer edges than the mesh has vertices)
+      if (edges > so.dipoleEdges)
+        so.dipoleEdges =
+            static_cast<int>(std::lround(std::min(edges, static_cast<double>(mesh.numVertices()))));
+    }
     if (!opt.userField.empty()) so.dipoleEdges = 0;  // a given field's cones are the input
     return field::computeMatchingsAndCones(mesh, conn, geo, features, cross, so);
   });
