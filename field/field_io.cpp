@@ -53,7 +53,8 @@ std::vector<Vec3> readCrossFieldFile(const std::string& path) {
     double x, y, z;
     std::string rest;
     if (!(ss >> x >> y >> z) || (ss >> rest)) bad(path, lineNo, "expected three numbers x y z");
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) bad(path, lineNo, "non-finite direction");
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      bad(path, lineNo, "non-finite direction");
     dirs.emplace_back(x, y, z);
   });
   return dirs;
@@ -64,10 +65,11 @@ void writeCones(const std::string& path, const Singularities& s) {
     out << "# rmiq cones: vertex index valence (" << s.cones.size() << " cones, index sum "
         << quarterFraction(static_cast<int>(s.quarterSum)) << " = euler characteristic "
         << s.eulerCharacteristic << ")\n";
-    out << "# interior valence = 4 - 4*index; boundary valence = quads at the vertex = 2 - 4*index\n";
+    out << "# interior valence = 4 - 4*index; boundary valence = quads at the vertex = 2 - "
+           "4*index\n";
     for (const Cone& c : s.cones)
-      out << c.vertex << ' ' << quarterFraction(c.quarters) << ' ' << c.valence << (c.boundary ? " # boundary" : "")
-          << '\n';
+      out << c.vertex << ' ' << quarterFraction(c.quarters) << ' ' << c.valence
+          << (c.boundary ? " # boundary" : "") << '\n';
   });
 }
 
@@ -77,7 +79,8 @@ std::vector<ConeRecord> readCones(const std::string& path) {
     std::istringstream ss(line);
     long v, valence;
     std::string frac, rest;
-    if (!(ss >> v >> frac >> valence) || (ss >> rest) || v < 0) bad(path, lineNo, "expected: vertex index valence");
+    if (!(ss >> v >> frac >> valence) || (ss >> rest) || v < 0)
+      bad(path, lineNo, "expected: vertex index valence");
     long num = 0, den = 1;
     const size_t slash = frac.find('/');
     try {
@@ -86,8 +89,10 @@ std::vector<ConeRecord> readCones(const std::string& path) {
     } catch (const std::exception&) {
       bad(path, lineNo, "index '" + frac + "' is not a fraction");
     }
-    if (den <= 0 || 4 % den != 0) bad(path, lineNo, "index '" + frac + "' is not a multiple of 1/4");
-    cones.push_back({static_cast<Index>(v), static_cast<int>(num * (4 / den)), static_cast<int>(valence)});
+    if (den <= 0 || 4 % den != 0)
+      bad(path, lineNo, "index '" + frac + "' is not a multiple of 1/4");
+    cones.push_back(
+        {static_cast<Index>(v), static_cast<int>(num * (4 / den)), static_cast<int>(valence)});
   });
   return cones;
 }
@@ -95,11 +100,7 @@ std::vector<ConeRecord> readCones(const std::string& path) {
 void writeFieldViewObj(const std::string& path, const TriMesh& mesh, const Connectivity& conn,
                        const CrossField& field, const ChartLayout* layout) {
   const std::vector<Vec3> d = fieldDirections(mesh, field);
-  double meanEdge = 0;
-  for (Index h = 0; h < 3 * mesh.numFaces(); ++h)
-    meanEdge += (mesh.positions[conn.to(h)] - mesh.positions[conn.from(h)]).norm();
-  meanEdge /= std::max<Index>(1, 3 * mesh.numFaces());
-  const double len = 0.3 * meanEdge;
+  const double len = 0.3 * meanEdgeLength(mesh);
   writeFileAtomic(path, [&](std::ostream& out) {
     out << "# rmiq cross field view: mesh, crosses (l), cut graph (l)\n";
     for (const Vec3& p : mesh.positions) out << fmt("v %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
@@ -107,13 +108,16 @@ void writeFieldViewObj(const std::string& path, const TriMesh& mesh, const Conne
     for (Index f = 0; f < mesh.numFaces(); ++f) {
       const auto& t = mesh.faces[f];
       const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3;
-      const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]).normalized();
+      const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
+                         .cross(mesh.positions[t[2]] - mesh.positions[t[0]])
+                         .normalized();
       const Vec3 u = len * d[f], w = len * n.cross(d[f]);
       for (const Vec3& p : {Vec3(c - u), Vec3(c + u), Vec3(c - w), Vec3(c + w)})
         out << fmt("v %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
     }
     out << "g field_mesh\n";
-    for (const auto& t : mesh.faces) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+    for (const auto& t : mesh.faces)
+      out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
     out << "g field_cross\n";
     for (Index f = 0; f < mesh.numFaces(); ++f) {
       const long b = long(nv) + 4L * f + 1;

@@ -22,6 +22,13 @@ double boundingBoxDiagonal(const std::vector<Vec3>& positions) {
   return (hi - lo).norm();
 }
 
+double meanEdgeLength(const TriMesh& m) {
+  double sum = 0;
+  for (const auto& f : m.faces)
+    for (int i = 0; i < 3; ++i) sum += (m.positions[f[(i + 1) % 3]] - m.positions[f[i]]).norm();
+  return m.faces.empty() ? 0 : sum / (3.0 * static_cast<double>(m.faces.size()));
+}
+
 }  // namespace rmiq
 
 #include <map>

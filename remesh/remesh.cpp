@@ -85,13 +85,6 @@ double smallestTarget(const TriMesh& mesh, const RemeshOptions& opt) {
   return *std::min_element(h.begin(), h.end());
 }
 
-double meanEdgeLength(const TriMesh& m) {  // over the face sides (interior edges twice)
-  double sum = 0;
-  for (const auto& f : m.faces)
-    for (int i = 0; i < 3; ++i) sum += (m.positions[f[(i + 1) % 3]] - m.positions[f[i]]).norm();
-  return m.faces.empty() ? 1 : sum / (3.0 * m.faces.size());
-}
-
 double meanEdgeLength(const PolyMesh& q) {
   double sum = 0;
   Index count = 0;

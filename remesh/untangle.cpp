@@ -57,9 +57,6 @@ QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau, bo
   if (surfaceTest) applySurfaceTest(q, f, s, r);
   return r;
 }
-QuadScore quadScore(const PolyMesh& q, Index f, const Surface& s, double tau) {
-  return quadScore(q, f, s, tau, true);
-}
 
 // Edge neighbours and faces of every vertex, and which vertices are on the boundary.
 struct VertexRings {
@@ -114,7 +111,7 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   const double tau = std::max(opt.targetQuality, opt.energyQuality);
   std::vector<double> quality(F), energy(F);
   for (Index f = 0; f < F; ++f) {
-    const QuadScore sc = quadScore(q, f, s, tau);
+    const QuadScore sc = quadScore(q, f, s, tau, true);
     quality[f] = sc.quality, energy[f] = sc.energy;
   }
   auto count = [&](double below) {
