@@ -424,7 +424,8 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
-    qo.distancesOnlyIfValid = true;  // only a valid attempt is returned with its distances
+    // Only the result remesh() returns is measured (measureDistances at its end).
+    qo.distances = verify::QuadCheckOptions::Distances::Skip;
     out.quadCheck = timer.run(
         "check-quads", [&] { return verify::checkQuadMesh(out.quads, reference.get(), qo); });
     st.achievedEdgeLength = meanEdgeLength(out.quads);
@@ -793,6 +794,17 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     }
   }
   r.stats.foldRefined = foldRefined;
+  // Stage 9's sampled distances, of the returned result only: they do not enter any verdict,
+  // and a ladder that goes on after a valid attempt (grid loops, fold refinement) measured
+  // 0.2 s per attempt in vain on botijo.
+  if (r.valid && r.quadCheck.hasReference && !r.quadCheck.distancesMeasured) {
+    verify::QuadCheckOptions qo = opt.check;
+    qo.seed = opt.seed;
+    Timer(r.stats, opt).run("distances", [&] {
+      verify::measureDistances(r.quads, reference.get(), qo, r.quadCheck);
+      return 0;
+    });
+  }
   r.stats.uniformEdgeLength = opt.sizing.vertexSizing.empty() ? uniform : 0;
   r.stats.localSizingTried = tryLocal;
   r.stats.localSizingVertices = keptLocal ? local.refinedVertices : 0;

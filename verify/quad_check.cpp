@@ -157,6 +157,16 @@ bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, 
 
 namespace {
 
+// The positions of the vertices some face uses (the sampled distances start from them too).
+std::vector<Vec3> referencedPositions(const PolyMesh& q) {
+  std::vector<char> used(q.numVertices(), 0);
+  for (Index c : q.corners) used[c] = 1;
+  std::vector<Vec3> referenced;
+  for (Index v = 0; v < q.numVertices(); ++v)
+    if (used[v]) referenced.push_back(q.positions[v]);
+  return referenced;
+}
+
 QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* reference,
                              const QuadCheckOptions& options) {
   QuadCheckReport r;
@@ -165,14 +175,8 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
   EdgeTable et;
   r.topology = analyzeTopology(q, &et);
   const TopologyStats& t = r.topology;
-  std::vector<Vec3> referenced;
-  {
-    std::vector<char> used(q.numVertices(), 0);
-    for (Index c : q.corners) used[c] = 1;
-    for (Index v = 0; v < q.numVertices(); ++v)
-      if (used[v]) referenced.push_back(q.positions[v]);
-    r.unreferencedVertices = q.numVertices() - static_cast<Index>(referenced.size());
-  }
+  const std::vector<Vec3> referenced = referencedPositions(q);
+  r.unreferencedVertices = q.numVertices() - static_cast<Index>(referenced.size());
   r.bboxDiagonal = boundingBoxDiagonal(referenced);
   const double minArea = options.degenerateAreaRel * r.bboxDiagonal * r.bboxDiagonal;
 
@@ -301,25 +305,9 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
     require(r.topologyMatches, "topology differs from the reference (" + mismatch + ")");
   }
   r.valid = r.reasons.empty();
-  // Two-sided sampled distances.
-  if (reference && (r.valid || !options.distancesOnlyIfValid)) {
-    const TriangleBvh& refBvh = reference->bvh;
-    const double refDiag = reference->diagonal;
-    const std::vector<Triangle3>& refTris = refBvh.triangles();
-    std::vector<Triangle3> qTris = fanTriangles(q);
-    const Index n = options.samples;
-    const auto qPts = samplePoints(qTris, referenced, n, options.seed);
-    const auto rPts =
-        samplePoints(refTris, reference->positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
-    const bool qEmpty = qTris.empty();
-    const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
-    const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
-    const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
-    r.hausdorff = std::max(qr.max, rq.max);
-    r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
-    r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
-    r.distancesMeasured = true;
-  }
+  using D = QuadCheckOptions::Distances;
+  if (reference && options.distances != D::Skip && (r.valid || options.distances != D::IfValid))
+    measureDistances(q, *reference, options, r);
   return r;
 }
 
@@ -335,6 +323,26 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const TriMesh* reference,
 QuadCheckReport checkQuadMesh(const PolyMesh& q, const ReferenceSurface& reference,
                               const QuadCheckOptions& options) {
   return checkAgainst(q, &reference, options);
+}
+
+void measureDistances(const PolyMesh& q, const ReferenceSurface& reference,
+                      const QuadCheckOptions& options, QuadCheckReport& r) {
+  const TriangleBvh& refBvh = reference.bvh;
+  const double refDiag = reference.diagonal;
+  const std::vector<Triangle3>& refTris = refBvh.triangles();
+  std::vector<Triangle3> qTris = fanTriangles(q);
+  const Index n = options.samples;
+  const auto qPts = samplePoints(qTris, referencedPositions(q), n, options.seed);
+  const auto rPts =
+      samplePoints(refTris, reference.positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
+  const bool qEmpty = qTris.empty();
+  const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
+  const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
+  const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
+  r.hausdorff = std::max(qr.max, rq.max);
+  r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
+  r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
+  r.distancesMeasured = true;
 }
 
 }  // namespace rmiq::verify

@@ -20,10 +20,12 @@ struct QuadCheckOptions {
   std::uint64_t seed = 20130701;     // sampling seed
   double degenerateAreaRel = 1e-12;  // zero-area face: area below this times diag^2
   int threads = 0;                   // 0 = hardware concurrency
-  // Skip the sampled distances (2 x `samples` closest-point queries, most of the check's time:
-  // 0.2 s of a botijo attempt) when another test already failed: the remesher's attempts,
-  // where only a valid mesh is returned with its distances.
-  bool distancesOnlyIfValid = false;
+  // The sampled distances (2 x `samples` closest-point queries, most of the check's time: 0.2 s
+  // of a botijo attempt) do not enter the verdict. `IfValid` skips them when another test
+  // failed; `Skip` always (the remesher's attempts: only the result it returns is measured,
+  // by `measureDistances`).
+  enum class Distances { Measure, IfValid, Skip };
+  Distances distances = Distances::Measure;
 };
 
 struct QuadCheckReport {
@@ -49,7 +51,7 @@ struct QuadCheckReport {
   Index refBoundaryLoops = 0, refComponents = 0;
   Index flippedQuads = 0;
   double hausdorff = 0, hausdorffRel = 0, meanDistanceRel = 0;
-  bool distancesMeasured = false;  // false: skipped (QuadCheckOptions::distancesOnlyIfValid)
+  bool distancesMeasured = false;  // false: skipped (QuadCheckOptions::distances)
   bool topologyMatches = true;
   std::vector<std::string> topologyMismatch;
   // verdict
@@ -73,5 +75,10 @@ QuadCheckReport checkQuadMesh(const PolyMesh& quads, const TriMesh* reference,
 // The same against a reference built once (several quad meshes against one surface).
 QuadCheckReport checkQuadMesh(const PolyMesh& quads, const ReferenceSurface& reference,
                               const QuadCheckOptions& options = {});
+
+// The two-sided sampled distances of `quads` to `reference` into `report` (hausdorff,
+// hausdorffRel, meanDistanceRel, distancesMeasured), as checkQuadMesh measures them.
+void measureDistances(const PolyMesh& quads, const ReferenceSurface& reference,
+                      const QuadCheckOptions& options, QuadCheckReport& report);
 
 }  // namespace rmiq::verify

@@ -61,7 +61,7 @@ nlohmann::json toJson(const QuadCheckReport& r) {
                       {"mean_rel", r.meanDistanceRel},
                       {"topology_matches", r.topologyMatches},
                       {"topology_mismatch", r.topologyMismatch}};
-  if (r.hasReference && !r.distancesMeasured)  // skipped (QuadCheckOptions::distancesOnlyIfValid)
+  if (r.hasReference && !r.distancesMeasured)  // skipped (QuadCheckOptions::distances)
     for (const char* k : {"hausdorff", "hausdorff_rel", "mean_rel"}) j["reference"][k] = nullptr;
   j["verdict"] = {{"valid_quad_mesh", r.valid}, {"reasons", r.reasons}};
   return j;

@@ -128,15 +128,17 @@ TEST(QuadCheck, DegenerateAndHausdorff) {
   EXPECT_TRUE(r.valid);
 }
 
-// distancesOnlyIfValid (the remesher's attempts): an invalid mesh is judged the same without
-// its sampled distances; a valid one gets exactly the distances of the full check.
-TEST(QuadCheck, DistancesOnlyIfValid) {
+// QuadCheckOptions::distances: with IfValid an invalid mesh is judged the same without its
+// sampled distances, a valid one gets exactly the distances of the full check; Skip (the
+// remesher's attempts) gives the same verdict, and measureDistances afterwards (on the result
+// the remesher returns) the same numbers.
+TEST(QuadCheck, DistancesIfValidOrSkipped) {
   const TriMesh unit = examples::cube(1);
   PolyMesh big = splitIntoQuads(toPolyMesh(unit));
   for (Vec3& p : big.positions) p *= 1.1;
   verify::QuadCheckOptions o = fast();
   const auto full = checkQuadMesh(big, &unit, o);
-  o.distancesOnlyIfValid = true;
+  o.distances = verify::QuadCheckOptions::Distances::IfValid;
   const auto lazy = checkQuadMesh(big, &unit, o);
   ASSERT_TRUE(full.valid && lazy.valid);
   EXPECT_TRUE(full.distancesMeasured && lazy.distancesMeasured);
@@ -156,6 +158,18 @@ TEST(QuadCheck, DistancesOnlyIfValid) {
   EXPECT_GT(flippedFull.hausdorff, 0.0);
   EXPECT_FALSE(flippedLazy.distancesMeasured);
   EXPECT_EQ(flippedLazy.hausdorff, 0.0);
+
+  o.distances = verify::QuadCheckOptions::Distances::Skip;
+  auto later = checkQuadMesh(big, &unit, o);
+  EXPECT_TRUE(later.valid);
+  EXPECT_EQ(later.reasons, full.reasons);
+  EXPECT_FALSE(later.distancesMeasured);
+  EXPECT_EQ(later.hausdorff, 0.0);
+  verify::measureDistances(big, verify::ReferenceSurface(unit), o, later);
+  EXPECT_TRUE(later.distancesMeasured);
+  EXPECT_EQ(later.hausdorff, full.hausdorff);
+  EXPECT_EQ(later.hausdorffRel, full.hausdorffRel);
+  EXPECT_EQ(later.meanDistanceRel, full.meanDistanceRel);
 }
 
 // A quad whose centroid is as far from two opposite sheets of the surface (a plate 2 thick,
