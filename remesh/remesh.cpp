@@ -120,13 +120,24 @@ class LazyReference {
   std::unique_ptr<verify::ReferenceSurface> ready_;
 };
 
+// What the runs of one remesh() call share. They differ in their sizing and in whether sharp
+// edges are detected; `opt.field` is the caller's in all of them.
+struct SharedAcrossRuns {
+  explicit SharedAcrossRuns(const TriMesh& surface) : reference(surface) {}
+  LazyReference reference;  // the surface of stages 8-9
+  // Stage 1's smoothest cross field per feature-edge set (what it depends on besides the
+  // mesh and opt.field): the fold refinement, the local sizing's retries and a second run with
+  // the same features do not solve it again (botijo --layout: 0.45 s).
+  std::vector<std::pair<std::vector<char>, field::CrossField>> fields;
+};
+
 }  // namespace
 
 namespace {
 
 // sharpScaleLimit: the scale limit of a run with detected sharp edges (maxScaleWithFeatures).
 // `geometryIn`: the face frames if already computed (the sharp-edge test's); taken by the run.
-RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyReference& reference,
+RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcrossRuns& shared,
                         std::unique_ptr<field::FieldGeometry>& geometryIn, const RemeshOptions& opt,
                         double sharpScaleLimit = std::numeric_limits<double>::infinity()) {
   RemeshResult out;
@@ -154,8 +165,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
                features.sharpEdges > 0 ? sharpScaleLimit : std::numeric_limits<double>::infinity());
   auto aboveLimit = [&](double scale) { return scale > maxScale * (1 + 1e-9); };
   field::CrossField cross = timer.run("field", [&] {
-    return opt.userField.empty() ? field::computeCrossField(mesh, conn, geo, features, opt.field)
-                                 : field::crossFieldFromDirections(mesh, opt.userField);
+    if (!opt.userField.empty()) return field::crossFieldFromDirections(mesh, opt.userField);
+    for (const auto& [edges, cached] : shared.fields)
+      if (edges == features.isFeatureEdge) return cached;
+    field::CrossField f = field::computeCrossField(mesh, conn, geo, features, opt.field);
+    shared.fields.emplace_back(features.isFeatureEdge, f);
+    return f;
   });
   const field::Singularities sing = timer.run("cones", [&] {
     field::SingularityOptions so = opt.singularities;
@@ -219,7 +234,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     }
   });
   requireConsistentLayout();
-  reference.start();  // beside decimation and the search
+  shared.reference.start();  // beside decimation and the search
   if (relaxed.problem.sharpLinesReleased && noiseStops) throw NoisySharpEdges();
   if (relaxed.status != solver::QpStatus::Optimal || !relaxed.flips.faces.empty())
     throw Error(ErrorCode::SolverFailure, std::string("relaxed map: ") +
@@ -407,12 +422,12 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
 
     if (opt.inspectionSurface && opt.inspectionSmoothing > 0)
       timer.run("smooth", [&] {
-        smoothOnSurface(out.quads, reference.get(), opt.inspectionSmoothing);
+        smoothOnSurface(out.quads, shared.reference.get(), opt.inspectionSmoothing);
         return 0;
       });
     if (opt.untangle) {
-      const UntangleResult u =
-          timer.run("untangle", [&] { return untangleFoldedQuads(out.quads, reference.get()); });
+      const UntangleResult u = timer.run(
+          "untangle", [&] { return untangleFoldedQuads(out.quads, shared.reference.get()); });
       st.foldedBeforeUntangling = u.foldedBefore;
       if (opt.miqp.log && u.foldedBefore)
         opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) +
@@ -426,8 +441,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, LazyRefer
     qo.seed = opt.seed;
     // Only the result remesh() returns is measured (measureDistances at its end).
     qo.distances = verify::QuadCheckOptions::Distances::Skip;
-    out.quadCheck = timer.run(
-        "check-quads", [&] { return verify::checkQuadMesh(out.quads, reference.get(), qo); });
+    out.quadCheck = timer.run("check-quads", [&] {
+      return verify::checkQuadMesh(out.quads, shared.reference.get(), qo);
+    });
     st.achievedEdgeLength = meanEdgeLength(out.quads);
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();
@@ -571,7 +587,7 @@ bool brokenSharpEdges(const TriMesh& mesh, const Connectivity& conn, const Remes
 }
 
 // The runs with and without the detected sharp edges, at the sizing of `opt`.
-RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyReference& reference,
+RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, SharedAcrossRuns& shared,
                         const RemeshOptions& opt) {
   std::string first;
   RemeshResult withFeatures;
@@ -584,7 +600,7 @@ RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyRefer
                                 : std::numeric_limits<double>::infinity();
   if (!noisy) {
     try {
-      withFeatures = remeshOnce(mesh, conn, reference, geometry, opt, sharpLimit);
+      withFeatures = remeshOnce(mesh, conn, shared, geometry, opt, sharpLimit);
       RemeshResult& r = withFeatures;
       // Valid, but only on a grid far finer than asked, or with far more quads than asked (the
       // feature corners left no rounding at the requested size, or only a stretched one): the
@@ -616,7 +632,7 @@ RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   RemeshResult r;
   std::string without;
   try {
-    r = remeshOnce(mesh, conn, reference, geometry, o);
+    r = remeshOnce(mesh, conn, shared, geometry, o);
     without = r.valid ? "" : r.message;
   } catch (const Error& e) {
     if (withFeatures.valid) return withFeatures;
@@ -634,7 +650,7 @@ RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, LazyRefer
   auto withSharpAfterAll = [&](const RemeshOptions& with) {
     RemeshResult k;
     try {
-      k = remeshOnce(mesh, conn, reference, geometry, with);
+      k = remeshOnce(mesh, conn, shared, geometry, with);
     } catch (const Error& e) {
       if (r.message.empty())  // the run without them threw too
         throw Error(e.code(),
@@ -673,7 +689,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                     std::to_string(mesh.numVertices()) + " vertices, " +
                     std::to_string(mesh.numFaces()) + " faces, the same face list)");
   const Connectivity conn(mesh);  // of the input, for every run
-  LazyReference reference(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
+  SharedAcrossRuns shared(opt.inspectionSurface ? *opt.inspectionSurface : mesh);
   // Holes smaller or closer than the requested size need a grid that resolves them. With one
   // edge length the whole surface gets the grid of the narrowest gap wherever the map cannot
   // stretch to fit them (plane_holes, 27 oval windows among 182 cones: 21759-27793 quads in
@@ -685,7 +701,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     RemeshOptions sized = opt;
     sized.sizing.vertexSizing = std::move(sizing);
     sized.targetQuads = 0;
-    return remeshRuns(mesh, conn, reference, sized);
+    return remeshRuns(mesh, conn, shared, sized);
   };
   // A further try at another target replaces the valid result `r` only when valid with fewer
   // quads; if it throws, the first valid result stands.
@@ -726,14 +742,14 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
                      "; the uniform size follows");
       const std::string also = " (also with the target refined around the holes: " + failed + ")";
       try {
-        r = remeshRuns(mesh, conn, reference, opt);
+        r = remeshRuns(mesh, conn, shared, opt);
       } catch (const Error& e) {
         throw Error(e.code(), e.what() + also);
       }
       if (!r.valid) r.message += also;
     }
   } else {
-    r = remeshRuns(mesh, conn, reference, opt);
+    r = remeshRuns(mesh, conn, shared, opt);
   }
   // Valid only on a grid s times finer than the refined target: the ladder made the grid
   // finer everywhere, also around the holes that the target had already resolved. Once more
@@ -801,7 +817,7 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     verify::QuadCheckOptions qo = opt.check;
     qo.seed = opt.seed;
     Timer(r.stats, opt).run("distances", [&] {
-      verify::measureDistances(r.quads, reference.get(), qo, r.quadCheck);
+      verify::measureDistances(r.quads, shared.reference.get(), qo, r.quadCheck);
       return 0;
     });
   }
