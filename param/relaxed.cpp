@@ -253,6 +253,17 @@ void lazyOrientation(const TriMesh& mesh, const Connectivity& conn,
       for (Index f : r.flips.faces) added |= addFace(f, true);
       if (!added)  // every constraint of the flipped faces is already >= 0.5: add them all
         for (Index f : r.flips.faces) added |= addFace(f, false);
+      if (options.lazyRingAboveLowRank &&
+          static_cast<Index>(r.orientationRows.size()) > options.qp.maxLowRankRows) {
+        std::vector<char> seen(nf, 0);
+        for (Index f : r.flips.faces) seen[f] = 1;
+        for (Index f : r.flips.faces)
+          for (Index v : mesh.faces[f])
+            conn.forEachOutgoing(v, [&](Index h) {
+              const Index g = Connectivity::face(h);
+              if (!seen[g]) seen[g] = 1, added |= addFace(g, true);
+            });
+      }
     }
     if (!added) break;
     ok = solve();

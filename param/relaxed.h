@@ -26,6 +26,11 @@ struct RelaxedOptions {
   bool orientationConstraints = true;  // false: the plain seamless map (flips possible)
   bool lazy = true;                    // false: all constraints on every triangle from the start
   int maxLazyRounds = 40;              // then every triangle gets its constraints
+  // Once the rows exceed the interior point's low-rank limit (QpOptions::maxLowRankRows), every
+  // round solves a sparse system whose cost hardly depends on their number: the faces around the
+  // flipped ones (sharing a vertex) get their violated rows too, the flips they would show in the
+  // next round. Input_wheel --layout: 7 rounds (3968 -> 5713 rows) in 28 s -> 4 rounds in 19 s.
+  bool lazyRingAboveLowRank = true;
   // When more than this fraction of the sharp-feature lines make triangles impossible to orient
   // (dropped before the solve), the detected sharp edges are taken for noise: their lines are
   // all released and they only guide the field (measured at edge-rel 0.025: fandisk 1%, deckel

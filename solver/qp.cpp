@@ -520,7 +520,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const double scaleP = 1.0 + d.lpNorm<Eigen::Infinity>();
   // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
   const bool lowRank =
-      allowLowRank && C.rows() <= T.cols() && C.rows() <= 2000 &&
+      allowLowRank && C.rows() <= T.cols() && C.rows() <= opt.maxLowRankRows &&
       static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
   IpmState st;
   if (session.activeSet()) {

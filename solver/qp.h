@@ -45,6 +45,7 @@ struct QpOptions {
   // on the one factorization of H (sparse L^-1 P C^T, at worst variables x rows); above this size
   // the sparse M is factorized at every iteration instead.
   double maxDenseLowRank = 1e8;  // 1.2 GB of L^-1 P C^T at most (if it filled in)
+  Index maxLowRankRows = 2000;   // and at most this many inequalities
   // At most this many unknowns (after eliminating the equalities): the dense dual active-set
   // method instead of the interior point (exact infeasibility, no trouble with feasible sets
   // without interior; the branch-and-bound nodes and small meshes).

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mesh/examples.h"
 #include "param/relaxed.h"
@@ -118,6 +119,36 @@ TEST(Param, LazyOrientationConstraintsRemoveEveryFlip) {
   EXPECT_LT(r.constrainedFaces, f.mesh.numFaces() / 4) << "lazy: only where needed";
   for (const auto& row : r.orientationRows) EXPECT_GE(param::rowValue(row, r.x), -1e-7);
   EXPECT_EQ(verify::checkMap(r.map).flippedTriangles, 0);
+}
+
+// Past the low-rank limit (here set to 10 rows, so that every round is the sparse interior
+// point) the faces around the flipped ones get their violated rows too: no flip left, every
+// row holds, and fewer rounds than without the ring (here 1 instead of 2).
+TEST(Param, LazyRingAroundFlipsPastTheLowRankLimit) {
+  // The paper's random sphere with a random field (Fig. 7): its plain map flips.
+  Front f = front(examples::randomSphere(1), false);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  for (double& a : f.cross.angle) a = angle(rng);
+  f.sing = field::computeMatchingsAndCones(f.mesh, f.conn, f.features, f.cross);
+  f.layout = field::buildCutGraph(f.mesh, f.conn, f.features, f.sing);
+  param::RelaxedOptions o;
+  o.sizing.edgeRel = 0.1;
+  o.qp.maxLowRankRows = 10;
+  auto run = [&](bool ring) {
+    o.lazyRingAboveLowRank = ring;
+    return param::computeRelaxedMap(f.mesh, f.conn, f.features, f.cross, f.sing, f.layout, o);
+  };
+  const param::RelaxedMap without = run(false), with = run(true);
+  for (const param::RelaxedMap* r : {&without, &with}) {
+    ASSERT_EQ(r->status, solver::QpStatus::Optimal) << r->message;
+    EXPECT_EQ(verify::checkMap(r->map).flippedTriangles, 0);
+    for (const auto& row : r->orientationRows) EXPECT_GE(param::rowValue(row, r->x), -1e-7);
+  }
+  EXPECT_GE(without.lazyRounds, 2);
+  EXPECT_LT(with.lazyRounds, without.lazyRounds);
+  EXPECT_GT(with.orientationRows.size(), without.orientationRows.size()) << "the ring's rows";
+  EXPECT_GT(with.constrainedFaces, without.constrainedFaces);
 }
 
 TEST(Param, ZeroFlipsOnBuiltInMeshes) {
