@@ -140,13 +140,16 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         for (Index w : nbr[v]) next[w] = 1;
     movable.swap(next);
   };
-  // The state around v: min(worst quality, target) first, then the energy of its quads.
+  // The state around v: min(worst quality, target) first, then the energy of its quads. (A
+  // move may fold a neighbour while the worst quad stays: forbidding that, the folded count
+  // never rising, left the paper's random sphere 2 folded at edge-rel 0.05 up to scale 8.)
   struct Around {
     double worst = 0, energy = 0;
+    void add(double quality, double e) { worst = std::min(worst, quality), energy += e; }
   };
   auto around = [&](Index v) {
     Around a{std::numeric_limits<double>::infinity(), 0};
-    for (Index f : faceOf[v]) a.worst = std::min(a.worst, quality[f]), a.energy += energy[f];
+    for (Index f : faceOf[v]) a.add(quality[f], energy[f]);
     a.worst = std::min(a.worst, opt.targetQuality);
     return a;
   };
@@ -156,10 +159,13 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   };
   markBad();
   int rings = 0;  // grown so far
+  Index fewestFolded = count(0);
+  int stalled = 0;  // sweeps since the folded count last fell
   std::vector<Vec3> candidates;
   std::vector<QuadScore> scores, bestScores;
   for (int sweep = 0; sweep < opt.sweeps && count(0) > 0; ++sweep) {
     bool improved = false;
+    res.sweeps = sweep + 1;
     for (Index v = 0; v < V; ++v) {
       // A vertex of two quads stays: on a piecewise flat surface only a surface vertex (where
       // the cone of the map is placed) can give both its corners less than 180 degrees.
@@ -198,8 +204,7 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         scores.clear();
         auto total = [&] {
           Around a{std::numeric_limits<double>::infinity(), 0};
-          for (const QuadScore& sc : scores)
-            a.worst = std::min(a.worst, sc.quality), a.energy += sc.energy;
+          for (const QuadScore& sc : scores) a.add(sc.quality, sc.energy);
           a.worst = std::min(a.worst, opt.targetQuality);
           return a;
         };
@@ -221,10 +226,16 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       improved = improved || best.worst > current.worst + 1e-9 ||
                  best.energy < current.energy * (1 - opt.minEnergyDecrease);
     }
-    if (!improved) {
-      if (rings >= opt.ringGrowth || count(0) == 0) break;
+    const Index folded = count(0);
+    if (folded < fewestFolded)
+      fewestFolded = folded, stalled = 0;
+    else
+      ++stalled;
+    if (!improved || stalled >= opt.stallSweeps) {
+      if (rings >= opt.ringGrowth || folded == 0) break;
       ++rings;
       grow();
+      stalled = 0;
     }
     markBad();
   }

@@ -26,12 +26,17 @@ struct UntangleOptions {
   // worst one drop): the neighbours of a folded quad make room for it.
   double energyQuality = 0.3;
   double minEnergyDecrease = 1e-3;  // a sweep whose moves lower the energy less has converged
+  // This many sweeps without fewer folded quads count as converged too (the energy can keep
+  // falling slowly around a fold that stays: botijo edge-rel 0.2, 5 folded quads left after
+  // 60 sweeps and 1.3 s, the same 5 from the 4th sweep on).
+  int stallSweeps = 8;
 };
 
 struct UntangleResult {
   Index badBefore = 0, badAfter = 0;        // quads below the target quality
   Index foldedBefore = 0, foldedAfter = 0;  // folded (SJ <= 0) or turned against the surface
   Index moves = 0;
+  int sweeps = 0;  // passes made over the movable vertices
 };
 
 UntangleResult untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,

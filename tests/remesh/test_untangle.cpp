@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: MIT
+// Stage 8's untangling on quad meshes built in code: a folded quad is unfolded on the surface
+// with the connectivity kept and the boundary fixed; a fold it cannot reach ends after a
+// bounded number of sweeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "remesh/untangle.h"
+#include "verify/quad_check.h"
+
+using namespace rmiq;
+
+namespace {
+
+// The unit square [0, 1]^2 in the plane z = 0: n x n quads and their triangulation (the surface).
+struct Grid {
+  TriMesh surface;
+  PolyMesh quads;
+  Index id(int i, int j) const { return static_cast<Index>(j * (n + 1) + i); }
+  int n = 0;
+};
+
+Grid grid(int n) {
+  Grid g;
+  g.n = n;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      g.surface.positions.emplace_back(double(i) / n, double(j) / n, 0);
+      g.quads.positions.emplace_back(double(i) / n, double(j) / n, 0);
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Index a = g.id(i, j), b = g.id(i + 1, j), c = g.id(i + 1, j + 1), d = g.id(i, j + 1);
+      g.quads.addFace({a, b, c, d});
+      g.surface.faces.push_back({a, b, c});
+      g.surface.faces.push_back({a, c, d});
+    }
+  return g;
+}
+
+bool onBoundary(const Grid& g, Index v) {
+  const int i = static_cast<int>(v) % (g.n + 1), j = static_cast<int>(v) / (g.n + 1);
+  return i == 0 || j == 0 || i == g.n || j == g.n;
+}
+
+TEST(Untangle, UnfoldsAQuadPushedOverItsNeighbour) {
+  Grid g = grid(6);
+  const Index moved = g.id(2, 2);
+  g.quads.positions[moved] = Vec3(3.3 / 6, 3.2 / 6, 0);  // past (3, 3): its quads fold
+  const PolyMesh before = g.quads;
+  ASSERT_FALSE(verify::checkQuadMesh(before, &g.surface).valid);
+  const remesh::UntangleResult r = remesh::untangleFoldedQuads(g.quads, g.surface);
+  EXPECT_GT(r.foldedBefore, 0);
+  EXPECT_EQ(r.foldedAfter, 0);
+  EXPECT_GT(r.moves, 0);
+  const verify::QuadCheckReport c = verify::checkQuadMesh(g.quads, &g.surface);
+  EXPECT_TRUE(c.valid) << (c.reasons.empty() ? "" : c.reasons.front());
+  EXPECT_EQ(g.quads.corners, before.corners);  // the connectivity is kept
+  EXPECT_EQ(g.quads.faceStart, before.faceStart);
+  for (Index v = 0; v < g.quads.numVertices(); ++v) {
+    EXPECT_EQ(g.quads.positions[v].z(), 0.0) << "on the surface";
+    if (onBoundary(g, v)) {
+      EXPECT_EQ(g.quads.positions[v], before.positions[v]) << "boundary";
+    }
+  }
+}
+
+// Two boundary vertices swapped along the bottom side: the quad between them folds whatever the
+// interior vertices do (boundary vertices stay). With every move counted as progress the sweeps
+// end once the folded count stalls, after at most (rings + 1) stalls (36 sweeps without the
+// rule, 32 with it).
+TEST(Untangle, AFoldItCannotReachEndsAfterStalledSweeps) {
+  Grid g = grid(5);
+  std::swap(g.quads.positions[g.id(1, 0)], g.quads.positions[g.id(2, 0)]);
+  // The interior vertices off the grid (a fixed pattern), so that moves keep finding energy.
+  for (int j = 1; j < g.n; ++j)
+    for (int i = 1; i < g.n; ++i)
+      g.quads.positions[g.id(i, j)] +=
+          Vec3(0.25 * std::sin(7.0 * i + 3.0 * j), 0.25 * std::cos(5.0 * i + 11.0 * j), 0) / g.n;
+  remesh::UntangleOptions o;
+  o.minEnergyDecrease = 0;  // every move counts as progress: only the stall rule ends it
+  const PolyMesh before = g.quads;
+  remesh::UntangleOptions noStall = o;
+  noStall.stallSweeps = o.sweeps + 1;
+  PolyMesh other = g.quads;
+  const remesh::UntangleResult without = remesh::untangleFoldedQuads(other, g.surface, noStall);
+  const remesh::UntangleResult r = remesh::untangleFoldedQuads(g.quads, g.surface, o);
+  EXPECT_GT(r.foldedBefore, 0);
+  EXPECT_GT(r.foldedAfter, 0);
+  EXPECT_LE(r.sweeps, (o.ringGrowth + 1) * o.stallSweeps + 1);
+  EXPECT_LT(r.sweeps, o.sweeps);
+  EXPECT_GT(without.sweeps, (o.ringGrowth + 1) * o.stallSweeps + 1) << "the rule ends it";
+  EXPECT_EQ(without.foldedAfter, r.foldedAfter);
+  for (Index v = 0; v < g.quads.numVertices(); ++v) {
+    if (onBoundary(g, v)) {
+      EXPECT_EQ(g.quads.positions[v], before.positions[v]);
+    }
+  }
+}
+
+}  // namespace
