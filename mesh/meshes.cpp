@@ -29,6 +29,17 @@ double meanEdgeLength(const TriMesh& m) {
   return m.faces.empty() ? 0 : sum / (3.0 * static_cast<double>(m.faces.size()));
 }
 
+double meanEdgeLength(const PolyMesh& q) {
+  double sum = 0;
+  Index count = 0;
+  for (Index f = 0; f < q.numFaces(); ++f) {
+    const Index* c = q.face(f);
+    for (Index i = 0; i < q.degree(f); ++i)
+      sum += (q.positions[c[i]] - q.positions[c[(i + 1) % q.degree(f)]]).norm(), ++count;
+  }
+  return count ? sum / count : 0;
+}
+
 }  // namespace rmiq
 
 #include <map>

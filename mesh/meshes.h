@@ -47,6 +47,7 @@ PolyMesh toPolyMesh(const TriMesh& m);
 double boundingBoxDiagonal(const std::vector<Vec3>& positions);
 // Mean length of the face sides (an interior edge counted twice); 0 without faces.
 double meanEdgeLength(const TriMesh& m);
+double meanEdgeLength(const PolyMesh& q);
 
 }  // namespace rmiq
 

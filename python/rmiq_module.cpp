@@ -279,10 +279,8 @@ PYBIND11_MODULE(rmiq, m) {
       "close for it), fold_refinement (False: no run with the target refined around quads that "
       "folded at some scale), dipole_target_fraction (opposite cones closer than this fraction of "
       "the target edge length cancel; 0: only those 2 edges apart), time_limit (seconds of the "
-      "search), seed (of the sampled "
-      "distances), verbose "
-      "(stage "
-      "lines on stderr). Bad input raises rmiq.Error.");
+      "search), seed (of the sampled distances), verbose (stage lines on stderr). Bad input "
+      "raises rmiq.Error.");
   m.def("check", &checkArrays, py::arg("vertices"), py::arg("faces"),
         py::arg("reference_vertices") = py::none(), py::arg("reference_faces") = py::none(),
         py::kw_only(), py::arg("seed") = 1,

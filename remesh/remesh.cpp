@@ -85,15 +85,11 @@ double smallestTarget(const TriMesh& mesh, const RemeshOptions& opt) {
   return *std::min_element(h.begin(), h.end());
 }
 
-double meanEdgeLength(const PolyMesh& q) {
-  double sum = 0;
-  Index count = 0;
-  for (Index f = 0; f < q.numFaces(); ++f) {
-    const Index* c = q.face(f);
-    for (Index i = 0; i < q.degree(f); ++i)
-      sum += (q.positions[c[i]] - q.positions[c[(i + 1) % q.degree(f)]]).norm(), ++count;
-  }
-  return count ? sum / count : 0;
+// Stage 9's options for the quads of a run: the caller's, with the run's seed.
+verify::QuadCheckOptions quadCheckOptions(const RemeshOptions& opt) {
+  verify::QuadCheckOptions qo = opt.check;
+  qo.seed = opt.seed;
+  return qo;
 }
 
 // The surface of untangling and verification (the input, or the inspection surface) as stage 9
@@ -437,8 +433,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
 
     // ---- stage 9: verification ----
     out.mapCheck = timer.run("check-map", [&] { return verify::checkMap(out.integerMap); });
-    verify::QuadCheckOptions qo = opt.check;
-    qo.seed = opt.seed;
+    verify::QuadCheckOptions qo = quadCheckOptions(opt);
     // Only the result remesh() returns is measured (measureDistances at its end).
     qo.distances = verify::QuadCheckOptions::Distances::Skip;
     out.quadCheck = timer.run("check-quads", [&] {
@@ -814,10 +809,8 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // and a ladder that goes on after a valid attempt (grid loops, fold refinement) measured
   // 0.2 s per attempt in vain on botijo.
   if (r.valid && r.quadCheck.hasReference && !r.quadCheck.distancesMeasured) {
-    verify::QuadCheckOptions qo = opt.check;
-    qo.seed = opt.seed;
     Timer(r.stats, opt).run("distances", [&] {
-      verify::measureDistances(r.quads, shared.reference.get(), qo, r.quadCheck);
+      verify::measureDistances(r.quads, shared.reference.get(), quadCheckOptions(opt), r.quadCheck);
       return 0;
     });
   }

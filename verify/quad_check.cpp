@@ -167,6 +167,28 @@ std::vector<Vec3> referencedPositions(const PolyMesh& q) {
   return referenced;
 }
 
+// measureDistances with the quads' referenced positions already gathered.
+void measureDistancesFrom(const PolyMesh& q, const std::vector<Vec3>& referenced,
+                          const ReferenceSurface& reference, const QuadCheckOptions& options,
+                          QuadCheckReport& r) {
+  const TriangleBvh& refBvh = reference.bvh;
+  const double refDiag = reference.diagonal;
+  const std::vector<Triangle3>& refTris = refBvh.triangles();
+  std::vector<Triangle3> qTris = fanTriangles(q);
+  const Index n = options.samples;
+  const auto qPts = samplePoints(qTris, referenced, n, options.seed);
+  const auto rPts =
+      samplePoints(refTris, reference.positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
+  const bool qEmpty = qTris.empty();
+  const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
+  const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
+  const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
+  r.hausdorff = std::max(qr.max, rq.max);
+  r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
+  r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
+  r.distancesMeasured = true;
+}
+
 QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* reference,
                              const QuadCheckOptions& options) {
   QuadCheckReport r;
@@ -307,7 +329,7 @@ QuadCheckReport checkAgainst(const PolyMesh& q, const ReferenceSurface* referenc
   r.valid = r.reasons.empty();
   using D = QuadCheckOptions::Distances;
   if (reference && options.distances != D::Skip && (r.valid || options.distances != D::IfValid))
-    measureDistances(q, *reference, options, r);
+    measureDistancesFrom(q, referenced, *reference, options, r);
   return r;
 }
 
@@ -327,22 +349,7 @@ QuadCheckReport checkQuadMesh(const PolyMesh& q, const ReferenceSurface& referen
 
 void measureDistances(const PolyMesh& q, const ReferenceSurface& reference,
                       const QuadCheckOptions& options, QuadCheckReport& r) {
-  const TriangleBvh& refBvh = reference.bvh;
-  const double refDiag = reference.diagonal;
-  const std::vector<Triangle3>& refTris = refBvh.triangles();
-  std::vector<Triangle3> qTris = fanTriangles(q);
-  const Index n = options.samples;
-  const auto qPts = samplePoints(qTris, referencedPositions(q), n, options.seed);
-  const auto rPts =
-      samplePoints(refTris, reference.positions, n, options.seed ^ 0xA5A5A5A55A5A5A5Aull);
-  const bool qEmpty = qTris.empty();
-  const TriangleBvh qBvh(std::move(qTris));  // (not copied: 4 triangles per quad)
-  const OneSided qr = oneSidedDistance(qPts, qEmpty ? 0 : n, refBvh, options.threads);
-  const OneSided rq = oneSidedDistance(rPts, refTris.empty() ? 0 : n, qBvh, options.threads);
-  r.hausdorff = std::max(qr.max, rq.max);
-  r.hausdorffRel = refDiag > 0 ? r.hausdorff / refDiag : 0;
-  r.meanDistanceRel = refDiag > 0 ? 0.5 * (qr.mean + rq.mean) / refDiag : 0;
-  r.distancesMeasured = true;
+  measureDistancesFrom(q, referencedPositions(q), reference, options, r);
 }
 
 }  // namespace rmiq::verify
