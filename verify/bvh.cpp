@@ -127,7 +127,18 @@ Index TriangleBvh::build(Index begin, Index end, std::vector<Node>& nodes, int d
 }
 
 ClosestHit TriangleBvh::closest(const Vec3& p) const {
+  return closest(p, kInvalid);
+}
+
+ClosestHit TriangleBvh::hintHit(const Vec3& p, Index hint) const {
   ClosestHit best{std::numeric_limits<double>::infinity(), kInvalid, p};
+  if (hint < 0 || hint >= size()) return best;
+  const Vec3 q = closestPointOnTriangle(p, triangles_[hint]);
+  return {(q - p).squaredNorm(), hint, q};
+}
+
+ClosestHit TriangleBvh::closest(const Vec3& p, Index hint) const {
+  ClosestHit best = hintHit(p, hint);
   if (nodes_.empty()) return best;
   Index stack[128];
   int top = 0;
@@ -151,6 +162,53 @@ ClosestHit TriangleBvh::closest(const Vec3& p) const {
     else
       stack[top++] = n.left, stack[top++] = n.right;
   }
+  return best;
+}
+
+ClosestHit TriangleBvh::closestAndTies(const Vec3& p, double relTol, double absTol,
+                                       std::vector<Index>& ties, Index hint) const {
+  ties.clear();
+  ClosestHit best = hintHit(p, hint);
+  if (nodes_.empty()) return best;
+  auto tol = [&] { return best.distanceSquared * (1 + relTol) + absTol; };
+  // Candidates within the bound at their visit: the bound only shrinks, so the final ties are
+  // among them, and a box pruned against it holds none.
+  struct Candidate {
+    Index leafBegin, position;
+    double d;
+  };
+  std::vector<Candidate> seen;
+  Index stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top) {
+    const Node& n = nodes_[stack[--top]];
+    if (boxDistanceSquared(p, n.lo, n.hi) > tol()) continue;
+    if (n.left == kInvalid) {
+      for (Index i = n.begin; i < n.end; ++i) {
+        const Vec3 q = closestPointOnTriangle(p, triangles_[order_[i]]);
+        const double d = (q - p).squaredNorm();
+        if (d < best.distanceSquared) best = {d, order_[i], q};
+        if (d <= tol()) seen.push_back({n.begin, i, d});
+      }
+      continue;
+    }
+    const double dl = boxDistanceSquared(p, nodes_[n.left].lo, nodes_[n.left].hi);
+    const double dr = boxDistanceSquared(p, nodes_[n.right].lo, nodes_[n.right].hi);
+    if (dl < dr)
+      stack[top++] = n.right, stack[top++] = n.left;
+    else
+      stack[top++] = n.left, stack[top++] = n.right;
+  }
+  // (A hint within the final bound is listed through its own leaf: no box on its path is ever
+  // farther than the bound.)
+  // within() walks the right child first and a leaf in order: leaves by descending range.
+  const double limit = tol();
+  std::sort(seen.begin(), seen.end(), [](const Candidate& a, const Candidate& b) {
+    return a.leafBegin != b.leafBegin ? a.leafBegin > b.leafBegin : a.position < b.position;
+  });
+  for (const Candidate& c : seen)
+    if (c.d <= limit) ties.push_back(order_[c.position]);
   return best;
 }
 

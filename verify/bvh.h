@@ -29,6 +29,16 @@ class TriangleBvh {
   const Triangle3& triangle(Index i) const { return triangles_[i]; }
   const std::vector<Triangle3>& triangles() const { return triangles_; }  // in the given order
   ClosestHit closest(const Vec3& p) const;
+  // The same distance, starting from triangle `hint` (kInvalid: none): its distance prunes the
+  // search from the first box, so a hint near the answer (the last query's triangle, for a
+  // point that moved a little) visits fewer boxes. Only among triangles exactly as close as
+  // each other can the triangle (and the point, in its last bits) differ from closest(p).
+  ClosestHit closest(const Vec3& p, Index hint) const;
+  // closest(p, hint) and, in `ties`, every triangle whose squared distance to p is at most
+  // d (1 + relTol) + absTol (d the closest one's), in the order within() lists them: one
+  // traversal instead of closest() and then within().
+  ClosestHit closestAndTies(const Vec3& p, double relTol, double absTol, std::vector<Index>& ties,
+                            Index hint = kInvalid) const;
   // Every triangle whose distance to p is at most sqrt(maxDistanceSquared).
   void within(const Vec3& p, double maxDistanceSquared, std::vector<Index>& out) const;
 
@@ -39,6 +49,7 @@ class TriangleBvh {
     Index begin = 0, end = 0;                 // leaf range in order_
   };
   Index build(Index begin, Index end, std::vector<Node>& nodes, int depth);
+  ClosestHit hintHit(const Vec3& p, Index hint) const;
   std::vector<Triangle3> triangles_;
   std::vector<Vec3> centroid_, lo_, hi_;  // per triangle, only during the build
   std::vector<Index> order_;

@@ -122,7 +122,8 @@ double quadScaledJacobian(const PolyMesh& q, Index f) {
   return sj;
 }
 
-bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, double diagonal) {
+bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, double diagonal,
+                        Index* hint) {
   const Index* v = q.face(f);
   Vec3 area = Vec3::Zero();
   for (int i = 0; i < 4; ++i) {
@@ -131,18 +132,18 @@ bool quadAgainstSurface(const PolyMesh& q, Index f, const TriangleBvh& surface, 
     area += a.cross(b);
   }
   const Vec3 c = faceCentroid(q, f);
-  const ClosestHit hit = surface.closest(c);
+  const double tieAbs = 1e-24 * diagonal * diagonal;
+  // The triangles tied closest come with the closest one (the same as within() after it).
+  thread_local std::vector<Index> ties;
+  const ClosestHit hit = surface.closestAndTies(c, 1e-10, tieAbs, ties, hint ? *hint : kInvalid);
+  if (hint) *hint = hit.triangle;
   const Triangle3& tri = surface.triangle(hit.triangle);
   const Vec3 triNormal = (tri.b - tri.a).cross(tri.c - tri.a);
-  const double tieAbs = 1e-24 * diagonal * diagonal;
   // On the surface and strictly inside one triangle: no other triangle can tie, its normal.
   // Off the surface another sheet can be just as close (a centroid in the middle of a plate:
   // Input_wheel edge-rel 0.1, a quad around a bore of its 2-unit hub, 1 from both faces).
   if (hit.distanceSquared <= tieAbs && strictlyInside(hit.point, tri, triNormal))
     return area.dot(triNormal) < 0;
-  const double tieTol = hit.distanceSquared * (1 + 1e-10) + tieAbs;
-  std::vector<Index> ties;
-  surface.within(c, tieTol, ties);
   Vec3 normal = Vec3::Zero();
   for (Index k : ties) {
     const Triangle3& tr = surface.triangle(k);

@@ -66,9 +66,11 @@ double quadScaledJacobian(const PolyMesh& quads, Index f);
 // Quad f turned against the surface: its vector area against the (pseudo-)normal of the
 // surface at the point closest to its centroid (the sum of the unit normals of the triangles
 // tied closest); also true where those normals cancel (opposite sheets equally close: the side
-// is undetermined). `diagonal`: of the surface's bounding box (ties).
-bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface,
-                        double diagonal);
+// is undetermined). `diagonal`: of the surface's bounding box (ties). `hint` (optional, in and
+// out): a surface triangle near the centroid to start the search from (TriangleBvh::closest),
+// replaced by the closest one; the verdict does not depend on it.
+bool quadAgainstSurface(const PolyMesh& quads, Index f, const TriangleBvh& surface, double diagonal,
+                        Index* hint = nullptr);
 
 QuadCheckReport checkQuadMesh(const PolyMesh& quads, const TriMesh* reference,
                               const QuadCheckOptions& options = {});

@@ -50,6 +50,36 @@ void expectMatchesBruteForce(int side, int queries) {
   }
 }
 
+// A hint changes nothing but the work: closest(p, hint) has closest(p)'s distance for any hint,
+// and closestAndTies lists exactly within()'s triangles in within()'s order. Points off the
+// surface (a coarse quad's centroid) and exact ties (the grid's vertices and edges, shared by
+// up to six triangles) included.
+TEST(TriangleBvh, HintsAndTiesMatchTheTwoQueries) {
+  const int side = 30;
+  const std::vector<Triangle3> tris = wavyGrid(side);
+  const TriangleBvh bvh(tris);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.2, 1.2), h(-0.3, 0.3);
+  std::uniform_int_distribution<Index> anyTriangle(0, bvh.size() - 1);
+  std::vector<Index> ties, within;
+  int multiple = 0;
+  for (int q = 0; q < 400; ++q) {
+    Vec3 p(u(rng), u(rng), h(rng));
+    if (q % 4 == 0) p = tris[anyTriangle(rng)].a + Vec3(0, 0, h(rng));  // above a grid vertex
+    const ClosestHit plain = bvh.closest(p);
+    for (Index hint : {kInvalid, anyTriangle(rng), plain.triangle}) {
+      EXPECT_EQ(bvh.closest(p, hint).distanceSquared, plain.distanceSquared);
+      const double absTol = q % 2 ? 1e-12 : 1e-3;
+      const ClosestHit hit = bvh.closestAndTies(p, 1e-10, absTol, ties, hint);
+      EXPECT_EQ(hit.distanceSquared, plain.distanceSquared);
+      bvh.within(p, plain.distanceSquared * (1 + 1e-10) + absTol, within);
+      EXPECT_EQ(ties, within);
+      multiple += ties.size() > 1;
+    }
+  }
+  EXPECT_GT(multiple, 100);  // the order of several ties was compared, not only one
+}
+
 TEST(TriangleBvh, SmallTreeMatchesBruteForce) {
   expectMatchesBruteForce(40, 200);
 }
