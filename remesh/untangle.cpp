@@ -168,6 +168,20 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   int stalled = 0;  // sweeps since the folded count last fell
   std::vector<Vec3> candidates;
   std::vector<QuadScore> scores, bestScores;
+  // A vertex that found no better position stays where it is until a vertex of its quads moves:
+  // its candidates and their scores depend on nothing else, so it would find none again (in a
+  // fold the untangling cannot resolve, most visits are such repeats; botijo edge-rel 0.2:
+  // untangling 0.69 -> 0.47 s, closest-point tests 174k -> 125k, the same result).
+  long clock = 0;                    // moves so far
+  std::vector<long> movedAt(V, 0);   // per vertex: the move count at its last move
+  std::vector<long> stuckAt(V, -1);  // per vertex: the move count when it last found none
+  auto unchangedSinceStuck = [&](Index v) {
+    if (!opt.skipUnchanged || stuckAt[v] < 0) return false;
+    for (Index f : faceOf[v])
+      for (Index i = 0; i < q.degree(f); ++i)
+        if (movedAt[q.face(f)[i]] > stuckAt[v]) return false;
+    return true;
+  };
   for (int sweep = 0; sweep < opt.sweeps && count(0) > 0; ++sweep) {
     bool improved = false;
     res.sweeps = sweep + 1;
@@ -177,6 +191,8 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       if (!movable[v] || boundary[v] || nbr[v].size() < 3) continue;
       const Around current = around(v);
       if (current.energy == 0) continue;  // every corner around v is fine
+      if (unchangedSinceStuck(v)) continue;
+      ++res.visits;
       Vec3 avg = Vec3::Zero(), centroid = Vec3::Zero(), normal = Vec3::Zero();
       double length = 0;
       const Vec3 p = q.positions[v];
@@ -224,7 +240,11 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         if (better(a, best)) best = a, bestPos = q.positions[v], bestScores.swap(scores);
       }
       q.positions[v] = bestPos;
-      if (bestScores.empty()) continue;
+      if (bestScores.empty()) {
+        stuckAt[v] = clock;
+        continue;
+      }
+      movedAt[v] = ++clock;
       for (size_t k = 0; k < faceOf[v].size(); ++k)
         quality[faceOf[v][k]] = bestScores[k].quality, energy[faceOf[v][k]] = bestScores[k].energy;
       ++res.moves;

@@ -30,13 +30,17 @@ struct UntangleOptions {
   // falling slowly around a fold that stays: botijo edge-rel 0.2, 5 folded quads left after
   // 60 sweeps and 1.3 s, the same 5 from the 4th sweep on).
   int stallSweeps = 8;
+  // A vertex that found no better position is not tried again until a vertex of its quads has
+  // moved (it would find none again: the same result, fewer closest-point queries).
+  bool skipUnchanged = true;
 };
 
 struct UntangleResult {
   Index badBefore = 0, badAfter = 0;        // quads below the target quality
   Index foldedBefore = 0, foldedAfter = 0;  // folded (SJ <= 0) or turned against the surface
   Index moves = 0;
-  int sweeps = 0;  // passes made over the movable vertices
+  Index visits = 0;  // vertices whose candidate positions were scored (moved or not)
+  int sweeps = 0;    // passes made over the movable vertices
 };
 
 UntangleResult untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,

@@ -4,6 +4,7 @@
 // bounded number of sweeps.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "remesh/untangle.h"
@@ -96,6 +97,38 @@ TEST(Untangle, AFoldItCannotReachEndsAfterStalledSweeps) {
     if (onBoundary(g, v)) {
       EXPECT_EQ(g.quads.positions[v], before.positions[v]);
     }
+  }
+}
+
+// A vertex that found no better position is not tried again until a vertex of its quads moves:
+// on a bumpy surface, with two pairs of boundary vertices swapped (folds it cannot reach) and
+// the interior jittered into more folds or not, the untangling gives the same positions bit for
+// bit with fewer visits (10 instead of 28 without jitter, 151 instead of 163 with the most).
+TEST(Untangle, SkippingUnchangedVerticesChangesNothingButTheWork) {
+  for (double jitter : {0.0, 0.1, 0.45, 0.75}) {
+    Grid g = grid(12);
+    auto height = [](Vec3& p) { p.z() = 0.1 * std::sin(9 * p.x()) * std::cos(7 * p.y()); };
+    for (Vec3& p : g.surface.positions) height(p);
+    for (int j = 1; j < g.n; ++j)
+      for (int i = 1; i < g.n; ++i)
+        g.quads.positions[g.id(i, j)] +=
+            jitter * Vec3(std::sin(7.0 * i + 3.0 * j), std::cos(5.0 * i + 11.0 * j), 0) / g.n;
+    for (Vec3& p : g.quads.positions) height(p);
+    std::swap(g.quads.positions[g.id(5, 0)], g.quads.positions[g.id(6, 0)]);
+    std::swap(g.quads.positions[g.id(0, 5)], g.quads.positions[g.id(0, 6)]);
+    remesh::UntangleOptions skip;
+    remesh::UntangleOptions every = skip;
+    every.skipUnchanged = false;
+    PolyMesh a = g.quads, b = g.quads;
+    const remesh::UntangleResult ra = remesh::untangleFoldedQuads(a, g.surface, skip);
+    const remesh::UntangleResult rb = remesh::untangleFoldedQuads(b, g.surface, every);
+    EXPECT_GT(ra.foldedBefore, 0);
+    EXPECT_EQ(ra.foldedAfter, rb.foldedAfter);
+    EXPECT_EQ(ra.moves, rb.moves);
+    EXPECT_EQ(ra.sweeps, rb.sweeps);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_GT(ra.foldedAfter, 0);
+    EXPECT_LT(ra.visits, rb.visits) << "jitter " << jitter;
   }
 }
 
