@@ -11,11 +11,14 @@
 namespace rmiq::miqp {
 namespace {
 
-// FNV-1a over the rows' terms and right-hand sides (a first test; equal sets are compared).
+// A hash of the rows' terms and right-hand sides, a word at a time (a first test; equal sets
+// are compared). Every relaxation of the search asks for its separators' set: byte-wise
+// FNV-1a over botijo edge-rel 0.2's 322 separators took 4% of the run.
 std::uint64_t rowsKey(const std::vector<solver::LinearRow>& rows) {
   std::uint64_t h = 1469598103934665603ull;
   auto mix = [&](std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ull;
+    h = (h ^ v) * 0x9E3779B97F4A7C15ull;
+    h ^= h >> 29;
   };
   auto bits = [](double d) {
     std::uint64_t v;
