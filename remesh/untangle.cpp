@@ -168,6 +168,7 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   int stalled = 0;  // sweeps since the folded count last fell
   std::vector<Vec3> candidates;
   std::vector<QuadScore> scores, bestScores;
+  std::vector<size_t> testOrder;  // the quads around a vertex, in the order of their surface test
   // A vertex that found no better position stays where it is until a vertex of its quads moves:
   // its candidates and their scores depend on nothing else, so it would find none again (in a
   // fold the untangling cannot resolve, most visits are such repeats; botijo edge-rel 0.2:
@@ -220,6 +221,10 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       Around best = current;
       Vec3 bestPos = p;
       bestScores.clear();
+      testOrder.clear();
+      for (int pass = 0; pass < 2; ++pass)  // against the surface now first, then the others
+        for (size_t k = 0; k < faceOf[v].size(); ++k)
+          if ((quality[faceOf[v][k]] < -1) == (pass == 0)) testOrder.push_back(k);
       for (const Vec3& c : candidates) {
         q.positions[v] = s.project(c);
         scores.clear();
@@ -232,10 +237,22 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         // The closest-point queries of the surface test only for a candidate whose bound
         // (the scores without it) beats the best so far: `better` is monotone, so the choice
         // is the same (botijo edge-rel 0.2 with 133 quads: 666 moves took 3.1 s).
+        // The same holds between the tests: once a quad turned against the surface leaves the
+        // bound below the best, the rest are not tested (most candidates fail on one quad;
+        // those against the surface now are tested first).
         for (Index f : faceOf[v]) scores.push_back(quadScore(q, f, s, tau, nullptr));
         if (!better(total(), best)) continue;
-        for (size_t k = 0; k < faceOf[v].size(); ++k)
+        bool rejected = false;
+        for (size_t k : testOrder) {
+          const double before = scores[k].quality;
           applySurfaceTest(q, faceOf[v][k], s, scores[k], hint[faceOf[v][k]]);
+          ++res.surfaceTests;
+          if (opt.stopAtRejection && scores[k].quality != before && !better(total(), best)) {
+            rejected = true;
+            break;
+          }
+        }
+        if (rejected) continue;
         const Around a = total();
         if (better(a, best)) best = a, bestPos = q.positions[v], bestScores.swap(scores);
       }

@@ -33,14 +33,18 @@ struct UntangleOptions {
   // A vertex that found no better position is not tried again until a vertex of its quads has
   // moved (it would find none again: the same result, fewer closest-point queries).
   bool skipUnchanged = true;
+  // A candidate's surface tests stop once one quad turned against the surface leaves it no
+  // better than the best so far (the scores only fall with more tests: the same choice).
+  bool stopAtRejection = true;
 };
 
 struct UntangleResult {
   Index badBefore = 0, badAfter = 0;        // quads below the target quality
   Index foldedBefore = 0, foldedAfter = 0;  // folded (SJ <= 0) or turned against the surface
   Index moves = 0;
-  Index visits = 0;  // vertices whose candidate positions were scored (moved or not)
-  int sweeps = 0;    // passes made over the movable vertices
+  Index visits = 0;        // vertices whose candidate positions were scored (moved or not)
+  Index surfaceTests = 0;  // candidates' quads tested against the surface (closest points)
+  int sweeps = 0;          // passes made over the movable vertices
 };
 
 UntangleResult untangleFoldedQuads(PolyMesh& quads, const TriMesh& surface,

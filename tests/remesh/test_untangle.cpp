@@ -100,11 +100,14 @@ TEST(Untangle, AFoldItCannotReachEndsAfterStalledSweeps) {
   }
 }
 
-// A vertex that found no better position is not tried again until a vertex of its quads moves:
-// on a bumpy surface, with two pairs of boundary vertices swapped (folds it cannot reach) and
-// the interior jittered into more folds or not, the untangling gives the same positions bit for
-// bit with fewer visits (10 instead of 28 without jitter, 151 instead of 163 with the most).
-TEST(Untangle, SkippingUnchangedVerticesChangesNothingButTheWork) {
+// The untangling's two shortcuts change nothing but the work: a vertex that found no better
+// position is not tried again until a vertex of its quads moves (skipUnchanged), and a
+// candidate's surface tests stop at the first quad that leaves it no better than the best
+// (stopAtRejection). On a bumpy surface, with two pairs of boundary vertices swapped (folds it
+// cannot reach) and the interior jittered into more folds or not, every combination gives the
+// same positions bit for bit; each shortcut saves visits or tests (without jitter: 10 instead
+// of 28 visits).
+TEST(Untangle, ItsShortcutsChangeNothingButTheWork) {
   for (double jitter : {0.0, 0.1, 0.45, 0.75}) {
     Grid g = grid(12);
     auto height = [](Vec3& p) { p.z() = 0.1 * std::sin(9 * p.x()) * std::cos(7 * p.y()); };
@@ -116,19 +119,25 @@ TEST(Untangle, SkippingUnchangedVerticesChangesNothingButTheWork) {
     for (Vec3& p : g.quads.positions) height(p);
     std::swap(g.quads.positions[g.id(5, 0)], g.quads.positions[g.id(6, 0)]);
     std::swap(g.quads.positions[g.id(0, 5)], g.quads.positions[g.id(0, 6)]);
-    remesh::UntangleOptions skip;
-    remesh::UntangleOptions every = skip;
-    every.skipUnchanged = false;
-    PolyMesh a = g.quads, b = g.quads;
-    const remesh::UntangleResult ra = remesh::untangleFoldedQuads(a, g.surface, skip);
-    const remesh::UntangleResult rb = remesh::untangleFoldedQuads(b, g.surface, every);
+    remesh::UntangleOptions both, noSkip = both, noStop = both;
+    noSkip.skipUnchanged = false;
+    noStop.stopAtRejection = false;
+    PolyMesh a = g.quads, b = g.quads, c = g.quads;
+    const remesh::UntangleResult ra = remesh::untangleFoldedQuads(a, g.surface, both);
+    const remesh::UntangleResult rb = remesh::untangleFoldedQuads(b, g.surface, noSkip);
+    const remesh::UntangleResult rc = remesh::untangleFoldedQuads(c, g.surface, noStop);
     EXPECT_GT(ra.foldedBefore, 0);
-    EXPECT_EQ(ra.foldedAfter, rb.foldedAfter);
-    EXPECT_EQ(ra.moves, rb.moves);
-    EXPECT_EQ(ra.sweeps, rb.sweeps);
-    EXPECT_EQ(a.positions, b.positions);
     EXPECT_GT(ra.foldedAfter, 0);
+    for (const auto* r : {&rb, &rc}) {
+      EXPECT_EQ(ra.foldedAfter, r->foldedAfter);
+      EXPECT_EQ(ra.moves, r->moves);
+      EXPECT_EQ(ra.sweeps, r->sweeps);
+    }
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.positions, c.positions);
     EXPECT_LT(ra.visits, rb.visits) << "jitter " << jitter;
+    EXPECT_EQ(ra.visits, rc.visits);
+    EXPECT_LT(ra.surfaceTests, rc.surfaceTests) << "jitter " << jitter;
   }
 }
 
