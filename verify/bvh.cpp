@@ -137,21 +137,17 @@ ClosestHit TriangleBvh::hintHit(const Vec3& p, Index hint) const {
   return {(q - p).squaredNorm(), hint, q};
 }
 
-ClosestHit TriangleBvh::closest(const Vec3& p, Index hint) const {
-  ClosestHit best = hintHit(p, hint);
-  if (nodes_.empty()) return best;
+template <class Skip, class Visit>
+void TriangleBvh::nearestFirst(const Vec3& p, Skip&& skip, Visit&& visit) const {
+  if (nodes_.empty()) return;
   Index stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top) {
     const Node& n = nodes_[stack[--top]];
-    if (boxDistanceSquared(p, n.lo, n.hi) >= best.distanceSquared) continue;
+    if (skip(boxDistanceSquared(p, n.lo, n.hi))) continue;
     if (n.left == kInvalid) {
-      for (Index i = n.begin; i < n.end; ++i) {
-        const Vec3 q = closestPointOnTriangle(p, triangles_[order_[i]]);
-        const double d = (q - p).squaredNorm();
-        if (d < best.distanceSquared) best = {d, order_[i], q};
-      }
+      for (Index i = n.begin; i < n.end; ++i) visit(i, n.begin);
       continue;
     }
     const double dl = boxDistanceSquared(p, nodes_[n.left].lo, nodes_[n.left].hi);
@@ -162,6 +158,17 @@ ClosestHit TriangleBvh::closest(const Vec3& p, Index hint) const {
     else
       stack[top++] = n.left, stack[top++] = n.right;
   }
+}
+
+ClosestHit TriangleBvh::closest(const Vec3& p, Index hint) const {
+  ClosestHit best = hintHit(p, hint);
+  nearestFirst(
+      p, [&](double box) { return box >= best.distanceSquared; },
+      [&](Index i, Index) {
+        const Vec3 q = closestPointOnTriangle(p, triangles_[order_[i]]);
+        const double d = (q - p).squaredNorm();
+        if (d < best.distanceSquared) best = {d, order_[i], q};
+      });
   return best;
 }
 
@@ -169,7 +176,6 @@ ClosestHit TriangleBvh::closestAndTies(const Vec3& p, double relTol, double absT
                                        std::vector<Index>& ties, Index hint) const {
   ties.clear();
   ClosestHit best = hintHit(p, hint);
-  if (nodes_.empty()) return best;
   auto tol = [&] { return best.distanceSquared * (1 + relTol) + absTol; };
   // Candidates within the bound at their visit: the bound only shrinks, so the final ties are
   // among them, and a box pruned against it holds none.
@@ -178,28 +184,14 @@ ClosestHit TriangleBvh::closestAndTies(const Vec3& p, double relTol, double absT
     double d;
   };
   std::vector<Candidate> seen;
-  Index stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top) {
-    const Node& n = nodes_[stack[--top]];
-    if (boxDistanceSquared(p, n.lo, n.hi) > tol()) continue;
-    if (n.left == kInvalid) {
-      for (Index i = n.begin; i < n.end; ++i) {
+  nearestFirst(
+      p, [&](double box) { return box > tol(); },
+      [&](Index i, Index leafBegin) {
         const Vec3 q = closestPointOnTriangle(p, triangles_[order_[i]]);
         const double d = (q - p).squaredNorm();
         if (d < best.distanceSquared) best = {d, order_[i], q};
-        if (d <= tol()) seen.push_back({n.begin, i, d});
-      }
-      continue;
-    }
-    const double dl = boxDistanceSquared(p, nodes_[n.left].lo, nodes_[n.left].hi);
-    const double dr = boxDistanceSquared(p, nodes_[n.right].lo, nodes_[n.right].hi);
-    if (dl < dr)
-      stack[top++] = n.right, stack[top++] = n.left;
-    else
-      stack[top++] = n.left, stack[top++] = n.right;
-  }
+        if (d <= tol()) seen.push_back({leafBegin, i, d});
+      });
   // (A hint within the final bound is listed through its own leaf: no box on its path is ever
   // farther than the bound.)
   // within() walks the right child first and a leaf in order: leaves by descending range.

@@ -50,6 +50,11 @@ class TriangleBvh {
   };
   Index build(Index begin, Index end, std::vector<Node>& nodes, int depth);
   ClosestHit hintHit(const Vec3& p, Index hint) const;
+  // The traversal of closest() and closestAndTies(), nearer child first: a node whose box is at
+  // squared distance d from p is skipped if skip(d); visit(i, leafBegin) takes the triangle at
+  // position i of order_.
+  template <class Skip, class Visit>
+  void nearestFirst(const Vec3& p, Skip&& skip, Visit&& visit) const;
   std::vector<Triangle3> triangles_;
   std::vector<Vec3> centroid_, lo_, hi_;  // per triangle, only during the build
   std::vector<Index> order_;
