@@ -21,6 +21,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kIntegral = 1e-7;  // a value this close to an integer counts as integral
 
+// The flags that stop a search early (its result is then never used): the caller's
+// (MiqpOptions::cancel) and the ladder's for a scale run ahead on the second thread.
+struct CancelFlags {
+  const std::atomic<bool>* caller = nullptr;
+  const std::atomic<bool>* ladder = nullptr;
+  bool operator()() const { return (caller && caller->load()) || (ladder && ladder->load()); }
+};
+
 // Signed area of a per-corner parametrization (corners 3f, 3f+1, 3f+2 of face f).
 double parametricArea(const std::vector<Vec2>& cornerUV) {
   double a = 0;
@@ -106,9 +114,9 @@ struct RoundingBudget {
   Clock::time_point soft, hard;
   int minSolves = 0;
   int solves = 0;  // relaxations solved by the rounding so far
-  const std::atomic<bool>* cancel = nullptr;
+  CancelFlags cancel;
   bool late() const {
-    if (cancel && cancel->load()) return true;
+    if (cancel()) return true;
     const Clock::time_point now = Clock::now();
     return now > hard || (now > soft && solves >= minSolves);
   }
@@ -351,7 +359,7 @@ struct SearchResult {
 // Root relaxation, sequential rounding, then depth-first branch and bound within the budget.
 SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& separators,
                     const MiqpOptions& opt, Index nodeBudget, double timeBudget, MiqpStats& st,
-                    Clock::time_point tStart, const std::atomic<bool>* cancel) {
+                    Clock::time_point tStart, CancelFlags cancel) {
   const Clock::time_point t0 = Clock::now();
   SearchResult out;
   const Index n = g.numVariables();
@@ -423,7 +431,7 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
       out.stop = "time_limit";
       break;
     }
-    if (cancel && cancel->load()) {
+    if (cancel()) {
       out.stop = "cancelled";
       break;
     }
@@ -577,7 +585,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     return std::pair(nodes, time);
   };
   // Its first part, with the separators of the starting scale.
-  auto run = [&](int k, bool cheap, const std::atomic<bool>* cancel) {
+  auto run = [&](int k, bool cheap, CancelFlags cancel) {
     Attempt a;
     a.cheap = cheap;
     const MiqpOptions o = logTo(a);
@@ -600,10 +608,12 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   // after the search); the map of less area is kept.
   // The ladder runs it when it takes the attempt (not ahead on the second thread, where a
   // separator stage could not be cancelled once scale 1 succeeds).
+  const CancelFlags cancelled{opt.cancel};
   auto ownSeparators = [&](Attempt& a) {
     Found& f = *a.found;
     const double s = f.problem.scale;
     if (!opt.separatorsAt || !(f.area > opt.poorAreaRatio * s * s * area)) return;
+    if (cancelled()) return;  // (its separator stage cannot be stopped)
     const std::optional<std::vector<solver::LinearRow>> own = opt.separatorsAt(s);
     if (!own) return;
     // Its fallbacks stop at half the budget, without a minimum number of relaxations (with
@@ -620,8 +630,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     // the rounding and its fallbacks did not, and takes the scale's time (plane_holes 0.1:
     // 20.7 s with nodes there, 19.0 s without, the same 27793 quads).
     const auto [nodes, time] = budgetOf(f.k, a.cheap);
-    SearchResult again =
-        search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats, t0, nullptr);
+    SearchResult again = search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats,
+                                t0, {opt.cancel});
     const double againArea = areaOf(f.problem, again);
     if (againArea < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
       f.result = std::move(again);
@@ -673,7 +683,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (k == 2 && ahead2.valid()) a = ahead2.get();
     if (k == 1 && ahead1.valid()) a = ahead1.get();
     if (k > 2) cancelAhead = true;  // the ladder never comes back to 1 or 2
-    Attempt taken = a && a->complete && !cheap ? std::move(*a) : run(k, cheap, nullptr);
+    Attempt taken = a && a->complete && !cheap ? std::move(*a) : run(k, cheap, {opt.cancel});
     ownSeparators(taken);
     return merge(k, std::move(taken));
   };
@@ -693,14 +703,14 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     worker = std::async(std::launch::async, [&] {
       bool second = false;
       try {
-        Attempt a2 = run(2, false, &cancelAhead);
+        Attempt a2 = run(2, false, {opt.cancel, &cancelAhead});
         a2.complete = !cancelAhead;
         const bool need1 = a2.valid() && a2.complete;
         promise2.set_value(std::move(a2));
         second = true;
         std::optional<Attempt> a1;
         if (need1) {
-          a1 = run(1, false, &cancelAhead);
+          a1 = run(1, false, {opt.cancel, &cancelAhead});
           a1->complete = !cancelAhead;
         }
         promise1.set_value(std::move(a1));
@@ -719,7 +729,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   };
   std::optional<Found> found;
   int top = 0;  // the largest k attempted
-  for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found; k += 2) {
+  for (int k = 0; k <= 2 * opt.maxScaleDoublings && !found && !cancelled(); k += 2) {
     if (tooLarge(k)) {
       // The half step below may still be inside the limit (start 2.83, limit 4: k = 1).
       if (k - 1 > top && !tooLarge(k - 1)) {
@@ -741,13 +751,13 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     // One half step back down (k - 2 failed), while time is left; a poor map there is kept
     // only if it still has less area (rolling_stage --layout: 136000 at 2 against 571 quads
     // at 2.83, from where the poor map's ladder climbed to 1357 at 5.66).
-    if (found && k > 0 && secondsSince(t0) <= 3 * opt.timeLimit)
+    if (found && k > 0 && secondsSince(t0) <= 3 * opt.timeLimit && !cancelled())
       if (std::optional<Found> lower = attempt(k - 1, false))
         if (!poor(*lower) || lower->area < found->area) found = std::move(lower);
   }
   // A poor incumbent (far more quads than its scale asks for): larger scales, while time is
   // left, until one is not poor; the least area is kept.
-  for (int step = 0; found && poor(*found) && step < opt.poorIncumbentSteps &&
+  for (int step = 0; found && !cancelled() && poor(*found) && step < opt.poorIncumbentSteps &&
                      secondsSince(t0) <= 3 * opt.timeLimit && !tooLarge(top + 2);
        ++step) {
     top += 2;

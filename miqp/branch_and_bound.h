@@ -13,6 +13,7 @@
 // terminates. The result is never an invalid map: it is the best incumbent found, with its gap to
 // the bound.
 #pragma once
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -90,6 +91,9 @@ struct MiqpOptions {
       log;  // optional: one line per event of the search (rmiq -v)
   bool search =
       true;  // false: primal heuristic only (QuadCover-like rounding, kept valid by scaling)
+  // Optional: once set (by another thread), the search stops as soon as it can and its result
+  // is not to be used (valid or not). A search ahead of need is dropped so (remesh/).
+  const std::atomic<bool>* cancel = nullptr;
   solver::QpOptions qp = [] {
     solver::QpOptions o;
     o.tolerance = 1e-9;

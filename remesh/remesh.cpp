@@ -2,6 +2,7 @@
 #include "remesh/remesh.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -114,6 +115,63 @@ class LazyReference {
   const TriMesh& surface_;
   std::future<std::unique_ptr<verify::ReferenceSurface>> pending_;
   std::unique_ptr<verify::ReferenceSurface> ready_;
+};
+
+// The integer search of the attempt after this one, on a second thread while this attempt's
+// quads are untangled and checked (RemeshOptions::searchAhead). An attempt asks for a scale
+// and rows; `Key` names them: the scale, and the grid loop rows as a count since they were
+// last cleared (they are only appended to or cleared). Its log lines wait until it is taken.
+class SearchAhead {
+ public:
+  struct Key {
+    double scale = 0;
+    int loopGeneration = 0;  // how often the loop rows were cleared
+    size_t loopRows = 0;
+    bool operator==(const Key& o) const {
+      return scale == o.scale && loopGeneration == o.loopGeneration && loopRows == o.loopRows;
+    }
+  };
+  SearchAhead() = default;
+  SearchAhead(const SearchAhead&) = delete;
+  SearchAhead& operator=(const SearchAhead&) = delete;
+  ~SearchAhead() { drop(); }
+
+  // `minus` and whatever mo's callbacks use must outlive the search (or drop()).
+  void start(const Key& key, const decimate::DecimatedMap& minus,
+             std::vector<solver::LinearRow> rows, miqp::MiqpOptions mo) {
+    drop();
+    key_ = key;
+    cancel_ = false;
+    log_.clear();
+    if (mo.log) mo.log = [this](const std::string& line) { log_.push_back(line); };
+    mo.cancel = &cancel_;
+    result_ = std::async(std::launch::async, [&minus, rows = std::move(rows), mo = std::move(mo)] {
+      return miqp::solveIntegerGridMap(minus, rows, mo);
+    });
+  }
+  bool has(const Key& key) const { return result_.valid() && key_ == key; }
+  // The search started for has(key) (rethrowing what it threw); its log lines go to `log`.
+  miqp::IntegerGridMap take(const std::function<void(const std::string&)>& log) {
+    miqp::IntegerGridMap r = result_.get();  // (the log lines are complete after it)
+    if (log)
+      for (const std::string& line : log_) log(line);
+    return r;
+  }
+  // Stops a search that is not needed and waits for its thread.
+  void drop() {
+    if (!result_.valid()) return;
+    cancel_ = true;
+    try {
+      result_.get();
+    } catch (...) {  // a search not used: what it threw does not matter
+    }
+  }
+
+ private:
+  Key key_;
+  std::atomic<bool> cancel_{false};
+  std::vector<std::string> log_;
+  std::future<miqp::IntegerGridMap> result_;
 };
 
 // What the runs of one remesh() call share. They differ in their sizing and in whether sharp
@@ -331,10 +389,11 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
   // Each larger scale's own separators, for a search that finds no valid map, or a stretched
   // one, with those of the starting scale (miqp::MiqpOptions::separatorsAt): found once per
   // scale.
+  // (Called by one search at a time: the attempt's, or the one ahead of it.)
   std::map<long, std::optional<std::vector<solver::LinearRow>>> sepAt;
-  auto ownSeparators = [&](double scale) -> std::optional<std::vector<solver::LinearRow>> {
+  auto ownSeparators = [&](double scale) -> const std::vector<solver::LinearRow>* {
     const long key = std::lround(4 * std::log2(scale / startScale));
-    if (key <= 0) return std::nullopt;
+    if (key <= 0) return nullptr;
     auto it = sepAt.find(key);
     if (it == sepAt.end()) {
       miqp::SeparatorStage s = separatorsAtScale(scale, so);
@@ -342,8 +401,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
       if (s.scale <= 1) rows = std::move(s.rows);  // (else too many close pairs there too)
       it = sepAt.emplace(key, std::move(rows)).first;
     }
-    if (!it->second) return std::nullopt;
-    return withLoops(*it->second);
+    return it->second ? &*it->second : nullptr;
   };
   // Only for the ladder of the first scale: every map that such rows made coarser in the
   // sweep came from it, and after folds on the surface one made botijo edge-rel 0.2 try a
@@ -352,13 +410,41 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
                         minus.numVertices() <= opt.maxSeparatorsPerScaleVertices;
   std::set<std::string> loopKeys;
   int loopRounds = 0;
+  int loopGeneration = 0;                   // how often loopRows was cleared (SearchAhead::Key)
   bool afterLoopRows = false;               // this attempt is the search again with new loop rows
   std::optional<RemeshResult> sheetResult;  // valid through sheets, while longer loops are tried
+  // Destroyed before everything its search uses (declared after it).
+  SearchAhead ahead;
+  // The search's options at `scale` with these grid loop rows (a copy: the search ahead runs
+  // while the attempt before it adds to them).
+  auto optionsAt = [&](double scale, std::vector<solver::LinearRow> loops) {
+    miqp::MiqpOptions o = mo;
+    o.problem.scale = scale;
+    o.separatorsAt = nullptr;
+    if (perScale && scale == startScale)
+      o.separatorsAt = [&ownSeparators, loops = std::move(loops)](
+                           double s) -> std::optional<std::vector<solver::LinearRow>> {
+        const std::vector<solver::LinearRow>* own = ownSeparators(s);
+        if (!own) return std::nullopt;
+        std::vector<solver::LinearRow> rows = *own;
+        rows.insert(rows.end(), loops.begin(), loops.end());
+        return rows;
+      };
+    return o;
+  };
   for (int attempt = 0; attempt <= opt.maxRefinementAttempts + loopRounds; ++attempt) {
-    mo.separatorsAt = nullptr;
-    if (perScale && mo.problem.scale == startScale) mo.separatorsAt = ownSeparators;
-    out.integer = timer.run(
-        "miqp", [&] { return miqp::solveIntegerGridMap(minus, withLoops(sep.rows), mo); });
+    const SearchAhead::Key key{mo.problem.scale, loopGeneration, loopRows.size()};
+    if (ahead.has(key)) {
+      if (opt.miqp.log) opt.miqp.log("the search of this attempt ran during the last one's checks");
+      out.integer = timer.run("miqp", [&] { return ahead.take(opt.miqp.log); });
+      ++st.searchesAheadTaken;
+    } else {
+      ahead.drop();
+      out.integer = timer.run("miqp", [&] {
+        return miqp::solveIntegerGridMap(minus, withLoops(sep.rows),
+                                         optionsAt(mo.problem.scale, loopRows));
+      });
+    }
     if (!out.integer.valid) {
       out.message = "no valid integer-grid map: " + out.integer.message;
       st.scaleLimitReached = out.integer.stats.scaleLimitReached;
@@ -415,6 +501,41 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
       }
       return 0;
     });
+
+    // Grid lines closing after 2 units around a handle (two edges between the same two grid
+    // points): the rows that make each such loop at least 3 units long (applied below).
+    std::vector<std::pair<std::string, solver::LinearRow>> loopCandidates;
+    if (loopRounds < opt.maxGridLoopRounds && !refined.ok)
+      for (const extract::GridLoop& loop : ex.doubledEdgeLoops) {
+        std::string k;
+        std::optional<solver::LinearRow> row =
+            miqp::gridLoopRow(out.integer.problem, out.integer.x, 3 * loop.face, loop.crossed,
+                              opt.minGridLoopUnits, &k);
+        if (row) loopCandidates.emplace_back(std::move(k), std::move(*row));
+      }
+    // The next attempt as it follows if this one fails (below): the same scale with the new
+    // loop rows, or else the next scale. Its search runs while this attempt is checked.
+    if (opt.searchAhead && out.integer.stats.seconds <= opt.searchAheadMaxSeconds) {
+      std::set<std::string> keys = loopKeys;
+      std::vector<solver::LinearRow> rows = loopRows;
+      for (const auto& [k, row] : loopCandidates)
+        if (keys.insert(k).second) rows.push_back(row);
+      const bool moreLoops = rows.size() > loopRows.size();
+      const double next =
+          moreLoops ? out.integer.problem.scale : out.integer.problem.scale * std::sqrt(2.0);
+      if (!moreLoops && afterLoopRows) rows.clear();  // (as below after a failed attempt)
+      const bool another =
+          moreLoops ||
+          (attempt + 1 <= opt.maxRefinementAttempts + loopRounds && !aboveLimit(next) &&
+           static_cast<double>(out.quads.numFaces()) * 2 <= opt.miqp.maxQuads);
+      if (another) {
+        const SearchAhead::Key k{next, loopGeneration + (!moreLoops && afterLoopRows), rows.size()};
+        std::vector<solver::LinearRow> all = sep.rows;
+        all.insert(all.end(), rows.begin(), rows.end());
+        ahead.start(k, minus, std::move(all), optionsAt(next, std::move(rows)));
+        ++st.searchesAhead;
+      }
+    }
 
     if (opt.inspectionSurface && opt.inspectionSmoothing > 0)
       timer.run("smooth", [&] {
@@ -480,18 +601,13 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
       st.foldedAtScale = st.scale;
     }
     if (!out.mapCheck.valid) break;
-    // Grid lines closing after 2 units around a handle (two edges between the same two grid
-    // points): the same scale again with each such loop at least 3 units long. A result valid
-    // only through extraction's sheets (extract/double_edges.h) is kept in case that fails.
+    // Grid loops closing after 2 units: the same scale again with each such loop at least 3
+    // units long. A result valid only through extraction's sheets (extract/double_edges.h) is
+    // kept in case that fails.
     Index added = 0;
     if (loopRounds < opt.maxGridLoopRounds && !refined.ok && !ex.doubledEdgeLoops.empty()) {
-      for (const extract::GridLoop& loop : ex.doubledEdgeLoops) {
-        std::string key;
-        std::optional<solver::LinearRow> row =
-            miqp::gridLoopRow(out.integer.problem, out.integer.x, 3 * loop.face, loop.crossed,
-                              opt.minGridLoopUnits, &key);
-        if (row && loopKeys.insert(key).second) loopRows.push_back(std::move(*row)), ++added;
-      }
+      for (auto& [k, row] : loopCandidates)
+        if (loopKeys.insert(k).second) loopRows.push_back(std::move(row)), ++added;
       st.gridLoopRows += added;
       if (opt.miqp.log)
         opt.miqp.log("grid loops: " + std::to_string(ex.doubledEdgeLoops.size()) + " of " +
@@ -516,6 +632,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     if (afterLoopRows && !out.valid) {
       loopRows.clear();
       loopKeys.clear();
+      ++loopGeneration;
     }
     afterLoopRows = false;
     // Sheets along long chords add many stretched quads: a finer grid may give fewer.
@@ -531,12 +648,14 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
       break;
     }
   }
+  ahead.drop();  // a search for an attempt that does not follow
   if (sheetResult && (!out.valid || sheetResult->quads.numFaces() < out.quads.numFaces())) {
     // The result with sheets, with the stage times and counts of the whole run.
     RemeshStats now = std::move(st);
     out = std::move(*sheetResult);
     st.stageSeconds = std::move(now.stageSeconds);
     st.attempts = now.attempts, st.gridLoopRows = now.gridLoopRows;
+    st.searchesAhead = now.searchesAhead, st.searchesAheadTaken = now.searchesAheadTaken;
     st.foldedAt = std::move(now.foldedAt), st.foldedAtScale = now.foldedAtScale;
     st.scaleLimitReached = false;
     if (opt.miqp.log)

@@ -122,6 +122,15 @@ struct RemeshOptions {
   bool untangle = true;  // move the vertices around quads folded on the surface (remesh/untangle.h)
   // Re-solve at sqrt 2 x the density while the quads fold on the surface.
   int maxRefinementAttempts = 6;
+  // The next attempt's search starts on the second thread while this attempt's quads are
+  // untangled and checked (on one core), for the scale and rows that attempt would ask for if
+  // this one fails; it is taken when they are the ones asked for, else cancelled. The same
+  // result, sooner (botijo edge-rel 0.2: 4 attempts).
+  bool searchAhead = true;
+  // ... after a search that took at most this long: a cancelled search stops at its next node
+  // or rounding step, not inside a relaxation (Input_wheel: roots of 7-15 s), so an attempt
+  // that verifies does not wait long for the one it no longer needs.
+  double searchAheadMaxSeconds = 1;
   // Where extraction finds a grid line that closes after 2 units around a handle (two edges
   // between the same two grid points), the same scale is solved again with that loop at least
   // minGridLoopUnits long (miqp::gridLoopRow), up to this many times per run, before the grid is
@@ -211,6 +220,9 @@ struct RemeshStats {
   bool onInspectionSurface = false;  // quads placed and checked on options.inspectionSurface
   Index gridLoopRows = 0;  // rows making handle loops at least RemeshOptions::minGridLoopUnits long
   int attempts = 0;        // stage 6-9 runs (more than 1: the quads folded on the surface)
+  // Searches started ahead of their attempt (RemeshOptions::searchAhead), and of those the ones
+  // an attempt took; the others were cancelled.
+  int searchesAhead = 0, searchesAheadTaken = 0;
   // The centroids of the folded or flipped quads of the first attempt that failed only by
   // them, and its scale (empty, 0: none did); with foldRefined, those of the run it replaced.
   std::vector<Vec3> foldedAt;

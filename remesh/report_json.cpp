@@ -79,7 +79,9 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                   {"doubled_edge_pairs", r.extractStats.doubledEdgePairs},
                   {"sheet_quads", r.extractStats.sheetQuads},
                   {"grid_loop_rows", s.gridLoopRows},
-                  {"attempts", s.attempts}};
+                  {"attempts", s.attempts},
+                  {"searches_ahead", s.searchesAhead},
+                  {"searches_ahead_taken", s.searchesAheadTaken}};
   j["valid"] = r.valid;
   if (!r.valid) j["reason"] = r.message;
   return j;

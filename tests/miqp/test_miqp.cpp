@@ -8,6 +8,7 @@
 //    the independent check of stage 9 agrees; gap and bound are consistent.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -515,4 +516,21 @@ TEST(Miqp, ParallelLadderGivesTheSequentialResult) {
                 static_cast<int>(a.igm.stats.nodes));
   }
   EXPECT_GT(climbed, 0) << "no case where the ladder climbs: the second thread went untested";
+}
+
+// MiqpOptions::cancel: set before the search, no scale of the ladder is attempted (its result
+// is not to be used); unset, the same problem searches hundreds of nodes.
+TEST(Miqp, ACancelledSearchStopsAtItsRoot) {
+  miqp::MiqpOptions o = fastOptions();
+  const Solved full = solve("genus2", 0.4, o);
+  ASSERT_TRUE(full.igm.valid);
+  ASSERT_GT(full.igm.stats.nodes, 1);
+  std::atomic<bool> cancel{true};
+  o.cancel = &cancel;
+  const Solved stopped = solve("genus2", 0.4, o);
+  EXPECT_EQ(stopped.igm.stats.nodes, 0);
+  EXPECT_FALSE(stopped.igm.valid);
+  EXPECT_EQ(stopped.igm.stats.ownSeparatorRetries, 0);
+  std::printf("[miqp] genus2 edge-rel 0.4: %d nodes, cancelled: %d\n",
+              static_cast<int>(full.igm.stats.nodes), static_cast<int>(stopped.igm.stats.nodes));
 }

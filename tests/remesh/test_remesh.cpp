@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -448,6 +449,55 @@ TEST(Remesh, ScanNoiseSharpEdgesAreDroppedBeforeTheFirstField) {
       "and %d relaxed stages without the prediction\n",
       static_cast<int>(predicted.r.quads.numFaces()), predicted.seconds,
       static_cast<int>(tested.r.quads.numFaces()), tested.seconds, relaxedStages);
+}
+
+// RemeshOptions::searchAhead: the next attempt's search runs on the second thread while an
+// attempt is untangled and checked. The torus at edge-rel 0.45 takes two attempts (the second
+// at the same scale with a grid loop row): the second attempt takes the search started during
+// the first, and the one started during the second (for a third that does not follow) is
+// cancelled. Quads, map, search statistics and log lines are those of the run without it.
+TEST(Remesh, SearchAheadChangesNothingButWhenTheSearchRuns) {
+  const TriMesh mesh = examples::torus();
+  auto withLog = [](std::vector<std::string>& lines, bool ahead) {
+    remesh::RemeshOptions o = remesh::frontEndDefaults();
+    o.sizing.edgeRel = 0.45;
+    o.check.samples = 5000;
+    o.searchAhead = ahead;
+    o.miqp.log = [&lines](const std::string& line) {
+      if (line.rfind("the search of this attempt ran", 0) == 0) return;  // only with it
+      std::string kept;                                                  // without the seconds
+      for (size_t i = 0; i < line.size(); ++i) {
+        size_t j = i;
+        while (j < line.size() &&
+               (std::isdigit(static_cast<unsigned char>(line[j])) || line[j] == '.'))
+          ++j;
+        if (j > i && line.compare(j, 2, " s") == 0)
+          i = j + 1;
+        else
+          kept += line[i];
+      }
+      lines.push_back(kept);
+    };
+    return o;
+  };
+  std::vector<std::string> logAhead, logAlone;
+  const remesh::RemeshResult a = remesh::remesh(mesh, withLog(logAhead, true));
+  const remesh::RemeshResult b = remesh::remesh(mesh, withLog(logAlone, false));
+  expectValidRemesh(mesh, a, "torus edge-rel 0.45, search ahead");
+  ASSERT_GE(b.stats.attempts, 2);
+  EXPECT_GT(b.stats.gridLoopRows, 0);
+  EXPECT_EQ(a.stats.attempts, b.stats.attempts);
+  EXPECT_EQ(a.stats.searchesAheadTaken, a.stats.attempts - 1);
+  EXPECT_EQ(a.stats.searchesAhead, a.stats.attempts);  // the last one cancelled
+  EXPECT_EQ(b.stats.searchesAhead, 0);
+  EXPECT_EQ(a.quads.positions, b.quads.positions);
+  EXPECT_EQ(a.quads.corners, b.quads.corners);
+  EXPECT_EQ(a.quads.faceStart, b.quads.faceStart);
+  EXPECT_EQ(a.integerMap.uv, b.integerMap.uv);
+  EXPECT_EQ(a.integer.objective, b.integer.objective);
+  EXPECT_EQ(a.integer.stats.nodes, b.integer.stats.nodes);
+  EXPECT_EQ(logAhead, logAlone);
+  EXPECT_GT(logAlone.size(), 10u);
 }
 
 // The torus at edge-rel 0.45: the map at scale 1.41 has a grid line that closes after 2 units
