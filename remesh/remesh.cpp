@@ -743,6 +743,10 @@ RemeshResult remeshRuns(const TriMesh& mesh, const Connectivity& conn, SharedAcr
   // sharp edges (boundaries and user features stay) the same size often verifies.
   RemeshOptions o = opt;
   o.features.detectSharpEdges = false;
+  // After a valid result with them, this run counts only with fewer quads (below).
+  if (withFeatures.valid)
+    o.miqp.maxQuads =
+        std::min(o.miqp.maxQuads, opt.replacementQuadBudget * withFeatures.quads.numFaces());
   RemeshResult r;
   std::string without;
   try {
@@ -811,18 +815,21 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // (param/local_sizing.h). If that run fails, the uniform size follows. A per-vertex sizing of
   // the caller is taken as it is.
   // The runs at another per-vertex target (a targetQuads would override it).
-  auto runWithSizing = [&](std::vector<double> sizing) {
+  auto runWithSizing = [&](std::vector<double> sizing,
+                           double maxQuads = std::numeric_limits<double>::infinity()) {
     RemeshOptions sized = opt;
     sized.sizing.vertexSizing = std::move(sizing);
     sized.targetQuads = 0;
+    sized.miqp.maxQuads = std::min(sized.miqp.maxQuads, maxQuads);
     return remeshRuns(mesh, conn, shared, sized);
   };
   // A further try at another target replaces the valid result `r` only when valid with fewer
-  // quads; if it throws, the first valid result stands.
+  // quads (so its ladder stops short of far more); if it throws, the first valid result stands.
   auto fewerQuadsWith = [&](std::vector<double> sizing,
                             const RemeshResult& r) -> std::optional<RemeshResult> {
     try {
-      RemeshResult a = runWithSizing(std::move(sizing));
+      RemeshResult a =
+          runWithSizing(std::move(sizing), opt.replacementQuadBudget * r.quads.numFaces());
       if (a.valid && a.quads.numFaces() < r.quads.numFaces()) return a;
     } catch (const Error&) {
     }

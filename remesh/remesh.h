@@ -152,6 +152,13 @@ struct RemeshOptions {
   // continues past it (Input_wheel: 1170 feature vertices, no valid rounding with them up to scale
   // 11 after 120 s).
   double maxScaleWithFeatures = 4.0;
+  // A run that can only replace a valid result of Q quads (the run without sharp edges after a
+  // valid one with them, the retries with the target refined around folds or holes) is kept
+  // only with fewer quads: its search stops at a scale needing more than this x Q quads
+  // (miqp.maxQuads), and its attempts where the next one would. A crumpled sphere at edge-rel
+  // 0.45, valid with 658 quads: without the budget the run without sharp edges climbed to
+  // 30186 quads and the fold retry to 2M, 8 min of untangling for the same result.
+  double replacementQuadBudget = 2;
   // When the relaxed stage released the sharp lines as noise, go straight to the run without
   // sharp edges (their vertices would only be extra integer points); if that run fails, the
   // run with them follows after all.
