@@ -523,3 +523,32 @@ TEST(Remesh, ShortHandleLoopsAreLengthenedAtTheSameScale) {
       int(x.r.extractStats.sheetQuads), x.seconds, int(y.r.quads.numFaces()), y.r.stats.scale,
       int(y.r.extractStats.sheetQuads), y.seconds);
 }
+
+// RemeshOptions::replacementQuadBudget: the crumpled random sphere (vertices at random points
+// of a cube) at edge-rel 0.45 is valid with a few hundred quads in the run with its sharp
+// edges; the run without them and the retry around the folds can only replace that result
+// with fewer quads. Without the budget they climbed to 30186 and 2M quads (468 s for the same
+// result); with it no attempt of any run goes past about twice the result's quads.
+TEST(Remesh, RetriesStopShortOfMoreQuadsThanTheResultTheyCouldReplace) {
+  const TriMesh mesh = examples::randomSphere(1);
+  remesh::RemeshOptions o = remesh::frontEndDefaults();
+  o.sizing.edgeRel = 0.45;
+  o.miqp.timeLimit = 2;
+  o.check.samples = 3000;
+  std::vector<long> attemptQuads;  // of every attempt of every run
+  o.miqp.log = [&](const std::string& line) {
+    const size_t at = line.find("attempt "), colon = line.find(": ");
+    if (at == 0 && colon != std::string::npos)
+      attemptQuads.push_back(std::stol(line.substr(colon + 2)));
+  };
+  const Timed x = run(mesh, o);
+  expectValidRemesh(mesh, x.r, "random sphere edge-rel 0.45");
+  ASSERT_GE(attemptQuads.size(), 2u);
+  const long most = *std::max_element(attemptQuads.begin(), attemptQuads.end());
+  EXPECT_LE(most, 2 * o.replacementQuadBudget * x.r.quads.numFaces());
+  std::printf(
+      "[remesh] random sphere edge-rel 0.45: %d quads, %d attempts in all, at most %ld "
+      "quads; %.2f s\n",
+      static_cast<int>(x.r.quads.numFaces()), static_cast<int>(attemptQuads.size()), most,
+      x.seconds);
+}
