@@ -545,7 +545,10 @@ TEST(Remesh, RetriesStopShortOfMoreQuadsThanTheResultTheyCouldReplace) {
   expectValidRemesh(mesh, x.r, "random sphere edge-rel 0.45");
   ASSERT_GE(attemptQuads.size(), 2u);
   const long most = *std::max_element(attemptQuads.begin(), attemptQuads.end());
-  EXPECT_LE(most, 2 * o.replacementQuadBudget * x.r.quads.numFaces());
+  // (2 x the default budget: an attempt that ran had at most about budget x Q; without the
+  // budget, and the search capped at 20000 quads, an attempt had 15108.)
+  ASSERT_EQ(o.replacementQuadBudget, 2);
+  EXPECT_LE(most, 4 * x.r.quads.numFaces());
   std::printf(
       "[remesh] random sphere edge-rel 0.45: %d quads, %d attempts in all, at most %ld "
       "quads; %.2f s\n",
