@@ -365,6 +365,10 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   const Index n = g.numVariables();
   ActiveFaces active;
   const ReducedGrid red(g, opt.qp);
+  if (cancel()) {  // (its set-up is the longest step that cannot be stopped)
+    out.stop = "cancelled";
+    return out;
+  }
   const std::vector<solver::LinearRow> sep = red.toReduced(separators);
   std::optional<WarmStarts> warmStarts;
   if (opt.maxWarmStartUnknowns > 0) warmStarts.emplace(red, opt.qp, opt.maxWarmStartUnknowns);
@@ -385,6 +389,10 @@ SearchResult search(const GridProblem& g, const std::vector<solver::LinearRow>& 
   solver::QpResult root = solveRelaxation(red, sep, {}, opt.qp, &active, warm);
   snapIntegers(g, root.x);
   ++st.nodes;
+  if (cancel()) {  // before the rounding, whose first steps do not look at it
+    out.stop = "cancelled";
+    return out;
+  }
   if (!feasible(root)) {
     out.message = std::string("relaxation ") + solver::toString(root.status) + " " + root.message;
     out.stop = "infeasible";

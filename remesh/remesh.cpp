@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <utility>
 
 #include "field/singularities.h"
 #include "mesh/connectivity.h"
@@ -515,6 +516,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
       }
     // The next attempt as it follows if this one fails (below): the same scale with the new
     // loop rows, or else the next scale. Its search runs while this attempt is checked.
+    std::function<void()> startAhead;  // not started yet: during the untangling
     if (opt.searchAhead && out.integer.stats.seconds <= opt.searchAheadMaxSeconds) {
       std::set<std::string> keys = loopKeys;
       std::vector<solver::LinearRow> rows = loopRows;
@@ -532,8 +534,11 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
         const SearchAhead::Key k{next, loopGeneration + (!moreLoops && afterLoopRows), rows.size()};
         std::vector<solver::LinearRow> all = sep.rows;
         all.insert(all.end(), rows.begin(), rows.end());
-        ahead.start(k, minus, std::move(all), optionsAt(next, std::move(rows)));
-        ++st.searchesAhead;
+        startAhead = [&, k, next, all = std::move(all), rows = std::move(rows)]() mutable {
+          ahead.start(k, minus, std::move(all), optionsAt(next, std::move(rows)));
+          ++st.searchesAhead;
+        };
+        if (moreLoops || opt.searchAheadAfterSweeps <= 0) std::exchange(startAhead, nullptr)();
       }
     }
 
@@ -543,8 +548,14 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
         return 0;
       });
     if (opt.untangle) {
+      UntangleOptions uo;
+      if (startAhead)
+        uo.afterSweep = [&](int sweeps, Index folded) {
+          if (startAhead && sweeps >= opt.searchAheadAfterSweeps && folded > 0)
+            std::exchange(startAhead, nullptr)();
+        };
       const UntangleResult u = timer.run(
-          "untangle", [&] { return untangleFoldedQuads(out.quads, shared.reference.get()); });
+          "untangle", [&] { return untangleFoldedQuads(out.quads, shared.reference.get(), uo); });
       st.foldedBeforeUntangling = u.foldedBefore;
       if (opt.miqp.log && u.foldedBefore)
         opt.miqp.log("untangle: " + std::to_string(u.foldedBefore) +

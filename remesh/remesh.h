@@ -131,6 +131,12 @@ struct RemeshOptions {
   // or rounding step, not inside a relaxation (Input_wheel: roots of 7-15 s), so an attempt
   // that verifies does not wait long for the one it no longer needs.
   double searchAheadMaxSeconds = 1;
+  // It starts before the untangling when the attempt found grid loops to lengthen (the next
+  // attempt follows whatever this one gives), else once the untangling has made this many
+  // sweeps with quads still folded (0: before it too). Attempts that verify are untangled in
+  // 1-2 sweeps on botijo, failing ones keep folds for 20-30; a search cancelled in its set-up
+  // still costs 10-40 ms of waiting there.
+  int searchAheadAfterSweeps = 2;
   // Where extraction finds a grid line that closes after 2 units around a handle (two edges
   // between the same two grid points), the same scale is solved again with that loop at least
   // minGridLoopUnits long (miqp::gridLoopRow), up to this many times per run, before the grid is

@@ -269,6 +269,7 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
                  best.energy < current.energy * (1 - opt.minEnergyDecrease);
     }
     const Index folded = count(0);
+    if (opt.afterSweep) opt.afterSweep(sweep + 1, folded);
     if (folded < fewestFolded)
       fewestFolded = folded, stalled = 0;
     else

@@ -12,6 +12,8 @@
 // vertices grows by one ring while quads stay folded. The connectivity, and so the topology,
 // does not change; stage 9 verifies the result as before.
 #pragma once
+#include <functional>
+
 #include "mesh/meshes.h"
 #include "verify/reference_surface.h"
 
@@ -36,6 +38,9 @@ struct UntangleOptions {
   // A candidate's surface tests stop once one quad turned against the surface leaves it no
   // better than the best so far (the scores only fall with more tests: the same choice).
   bool stopAtRejection = true;
+  // Optional: called after each sweep with the sweeps made and the quads still folded (or
+  // turned against the surface).
+  std::function<void(int sweeps, Index folded)> afterSweep;
 };
 
 struct UntangleResult {

@@ -454,15 +454,18 @@ TEST(Remesh, ScanNoiseSharpEdgesAreDroppedBeforeTheFirstField) {
 // RemeshOptions::searchAhead: the next attempt's search runs on the second thread while an
 // attempt is untangled and checked. The torus at edge-rel 0.45 takes two attempts (the second
 // at the same scale with a grid loop row): the second attempt takes the search started during
-// the first, and the one started during the second (for a third that does not follow) is
-// cancelled. Quads, map, search statistics and log lines are those of the run without it.
+// the first (before its untangling: the loop row makes the next attempt certain). Started
+// before every untangling (searchAheadAfterSweeps 0), the one started during the second attempt,
+// for a third that does not follow, is cancelled. Quads, map, search statistics and log lines
+// are those of the run without it.
 TEST(Remesh, SearchAheadChangesNothingButWhenTheSearchRuns) {
   const TriMesh mesh = examples::torus();
-  auto withLog = [](std::vector<std::string>& lines, bool ahead) {
+  auto withLog = [](std::vector<std::string>& lines, bool ahead, int afterSweeps) {
     remesh::RemeshOptions o = remesh::frontEndDefaults();
     o.sizing.edgeRel = 0.45;
     o.check.samples = 5000;
     o.searchAhead = ahead;
+    o.searchAheadAfterSweeps = afterSweeps;
     o.miqp.log = [&lines](const std::string& line) {
       if (line.rfind("the search of this attempt ran", 0) == 0) return;  // only with it
       std::string kept;                                                  // without the seconds
@@ -480,24 +483,32 @@ TEST(Remesh, SearchAheadChangesNothingButWhenTheSearchRuns) {
     };
     return o;
   };
-  std::vector<std::string> logAhead, logAlone;
-  const remesh::RemeshResult a = remesh::remesh(mesh, withLog(logAhead, true));
-  const remesh::RemeshResult b = remesh::remesh(mesh, withLog(logAlone, false));
-  expectValidRemesh(mesh, a, "torus edge-rel 0.45, search ahead");
+  std::vector<std::string> logAlone;
+  const remesh::RemeshResult b = remesh::remesh(mesh, withLog(logAlone, false, 0));
   ASSERT_GE(b.stats.attempts, 2);
   EXPECT_GT(b.stats.gridLoopRows, 0);
-  EXPECT_EQ(a.stats.attempts, b.stats.attempts);
-  EXPECT_EQ(a.stats.searchesAheadTaken, a.stats.attempts - 1);
-  EXPECT_EQ(a.stats.searchesAhead, a.stats.attempts);  // the last one cancelled
   EXPECT_EQ(b.stats.searchesAhead, 0);
-  EXPECT_EQ(a.quads.positions, b.quads.positions);
-  EXPECT_EQ(a.quads.corners, b.quads.corners);
-  EXPECT_EQ(a.quads.faceStart, b.quads.faceStart);
-  EXPECT_EQ(a.integerMap.uv, b.integerMap.uv);
-  EXPECT_EQ(a.integer.objective, b.integer.objective);
-  EXPECT_EQ(a.integer.stats.nodes, b.integer.stats.nodes);
-  EXPECT_EQ(logAhead, logAlone);
   EXPECT_GT(logAlone.size(), 10u);
+  for (int afterSweeps : {0, 2}) {
+    const std::string label =
+        "torus edge-rel 0.45, search ahead after " + std::to_string(afterSweeps) + " sweeps";
+    std::vector<std::string> logAhead;
+    const remesh::RemeshResult a = remesh::remesh(mesh, withLog(logAhead, true, afterSweeps));
+    expectValidRemesh(mesh, a, label);
+    EXPECT_EQ(a.stats.attempts, b.stats.attempts) << label;
+    EXPECT_EQ(a.stats.searchesAheadTaken, a.stats.attempts - 1) << label;
+    if (afterSweeps == 0)
+      EXPECT_EQ(a.stats.searchesAhead, a.stats.attempts) << label;  // the last one cancelled
+    else
+      EXPECT_GE(a.stats.searchesAhead, a.stats.searchesAheadTaken) << label;
+    EXPECT_EQ(a.quads.positions, b.quads.positions) << label;
+    EXPECT_EQ(a.quads.corners, b.quads.corners) << label;
+    EXPECT_EQ(a.quads.faceStart, b.quads.faceStart) << label;
+    EXPECT_EQ(a.integerMap.uv, b.integerMap.uv) << label;
+    EXPECT_EQ(a.integer.objective, b.integer.objective) << label;
+    EXPECT_EQ(a.integer.stats.nodes, b.integer.stats.nodes) << label;
+    EXPECT_EQ(logAhead, logAlone) << label;
+  }
 }
 
 // The torus at edge-rel 0.45: the map at scale 1.41 has a grid line that closes after 2 units

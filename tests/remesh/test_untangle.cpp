@@ -122,12 +122,19 @@ TEST(Untangle, ItsShortcutsChangeNothingButTheWork) {
     remesh::UntangleOptions both, noSkip = both, noStop = both;
     noSkip.skipUnchanged = false;
     noStop.stopAtRejection = false;
+    // The observer of the sweeps (RemeshOptions::searchAheadAfterSweeps) sees each one once,
+    // and the last count is the result's; it does not change the work.
+    std::vector<std::pair<int, Index>> seen;
+    both.afterSweep = [&](int sweeps, Index folded) { seen.emplace_back(sweeps, folded); };
     PolyMesh a = g.quads, b = g.quads, c = g.quads;
     const remesh::UntangleResult ra = remesh::untangleFoldedQuads(a, g.surface, both);
     const remesh::UntangleResult rb = remesh::untangleFoldedQuads(b, g.surface, noSkip);
     const remesh::UntangleResult rc = remesh::untangleFoldedQuads(c, g.surface, noStop);
     EXPECT_GT(ra.foldedBefore, 0);
     EXPECT_GT(ra.foldedAfter, 0);
+    ASSERT_EQ(static_cast<int>(seen.size()), ra.sweeps);
+    for (size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k].first, static_cast<int>(k) + 1);
+    EXPECT_EQ(seen.back().second, ra.foldedAfter);
     for (const auto* r : {&rb, &rc}) {
       EXPECT_EQ(ra.foldedAfter, r->foldedAfter);
       EXPECT_EQ(ra.moves, r->moves);
