@@ -592,6 +592,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     const double time = k == 0 ? opt.timeLimit : cheap ? 0.0 : std::max(1.0, 0.1 * opt.timeLimit);
     return std::pair(nodes, time);
   };
+  const CancelFlags cancelled{opt.cancel};  // the caller's flag alone
   // Its first part, with the separators of the starting scale.
   auto run = [&](int k, bool cheap, CancelFlags cancel) {
     Attempt a;
@@ -616,7 +617,6 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
   // after the search); the map of less area is kept.
   // The ladder runs it when it takes the attempt (not ahead on the second thread, where a
   // separator stage could not be cancelled once scale 1 succeeds).
-  const CancelFlags cancelled{opt.cancel};
   auto ownSeparators = [&](Attempt& a) {
     Found& f = *a.found;
     const double s = f.problem.scale;
@@ -638,8 +638,8 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     // the rounding and its fallbacks did not, and takes the scale's time (plane_holes 0.1:
     // 20.7 s with nodes there, 19.0 s without, the same 27793 quads).
     const auto [nodes, time] = budgetOf(f.k, a.cheap);
-    SearchResult again = search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats,
-                                t0, {opt.cancel});
+    SearchResult again =
+        search(f.problem, *own, o, f.result.best.valid ? nodes : 0, time, a.stats, t0, cancelled);
     const double againArea = areaOf(f.problem, again);
     if (againArea < f.area || (!f.result.best.valid && !f.result.rootFeasible)) {
       f.result = std::move(again);
@@ -691,7 +691,7 @@ IntegerGridMap solveIntegerGridMap(const decimate::DecimatedMap& minus,
     if (k == 2 && ahead2.valid()) a = ahead2.get();
     if (k == 1 && ahead1.valid()) a = ahead1.get();
     if (k > 2) cancelAhead = true;  // the ladder never comes back to 1 or 2
-    Attempt taken = a && a->complete && !cheap ? std::move(*a) : run(k, cheap, {opt.cancel});
+    Attempt taken = a && a->complete && !cheap ? std::move(*a) : run(k, cheap, cancelled);
     ownSeparators(taken);
     return merge(k, std::move(taken));
   };

@@ -383,8 +383,9 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
   if (useE3) mo.problem.e3 = &e3;
   // Rows of the search: the separators of the starting scale, then grid loop rows.
   std::vector<solver::LinearRow> loopRows;
-  auto withLoops = [&](std::vector<solver::LinearRow> r) {
-    r.insert(r.end(), loopRows.begin(), loopRows.end());
+  auto searchRows = [&](const std::vector<solver::LinearRow>& loops) {
+    std::vector<solver::LinearRow> r = sep.rows;
+    r.insert(r.end(), loops.begin(), loops.end());
     return r;
   };
   // Each larger scale's own separators, for a search that finds no valid map, or a stretched
@@ -442,7 +443,7 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     } else {
       ahead.drop();
       out.integer = timer.run("miqp", [&] {
-        return miqp::solveIntegerGridMap(minus, withLoops(sep.rows),
+        return miqp::solveIntegerGridMap(minus, searchRows(loopRows),
                                          optionsAt(mo.problem.scale, loopRows));
       });
     }
@@ -504,25 +505,27 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     });
 
     // Grid lines closing after 2 units around a handle (two edges between the same two grid
-    // points): the rows that make each such loop at least 3 units long (applied below).
-    std::vector<std::pair<std::string, solver::LinearRow>> loopCandidates;
-    if (loopRounds < opt.maxGridLoopRounds && !refined.ok)
+    // points): the rows not asked for yet that make each such loop at least 3 units long
+    // (applied below).
+    std::vector<std::pair<std::string, solver::LinearRow>> newLoops;
+    if (loopRounds < opt.maxGridLoopRounds && !refined.ok) {
+      std::set<std::string> keys;  // of newLoops
       for (const extract::GridLoop& loop : ex.doubledEdgeLoops) {
         std::string k;
         std::optional<solver::LinearRow> row =
             miqp::gridLoopRow(out.integer.problem, out.integer.x, 3 * loop.face, loop.crossed,
                               opt.minGridLoopUnits, &k);
-        if (row) loopCandidates.emplace_back(std::move(k), std::move(*row));
+        if (row && !loopKeys.count(k) && keys.insert(k).second)
+          newLoops.emplace_back(std::move(k), std::move(*row));
       }
+    }
     // The next attempt as it follows if this one fails (below): the same scale with the new
     // loop rows, or else the next scale. Its search runs while this attempt is checked.
     std::function<void()> startAhead;  // not started yet: during the untangling
     if (opt.searchAhead && out.integer.stats.seconds <= opt.searchAheadMaxSeconds) {
-      std::set<std::string> keys = loopKeys;
       std::vector<solver::LinearRow> rows = loopRows;
-      for (const auto& [k, row] : loopCandidates)
-        if (keys.insert(k).second) rows.push_back(row);
-      const bool moreLoops = rows.size() > loopRows.size();
+      for (const auto& kr : newLoops) rows.push_back(kr.second);
+      const bool moreLoops = !newLoops.empty();
       const double next =
           moreLoops ? out.integer.problem.scale : out.integer.problem.scale * std::sqrt(2.0);
       if (!moreLoops && afterLoopRows) rows.clear();  // (as below after a failed attempt)
@@ -532,10 +535,8 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
            static_cast<double>(out.quads.numFaces()) * 2 <= opt.miqp.maxQuads);
       if (another) {
         const SearchAhead::Key k{next, loopGeneration + (!moreLoops && afterLoopRows), rows.size()};
-        std::vector<solver::LinearRow> all = sep.rows;
-        all.insert(all.end(), rows.begin(), rows.end());
-        startAhead = [&, k, next, all = std::move(all), rows = std::move(rows)]() mutable {
-          ahead.start(k, minus, std::move(all), optionsAt(next, std::move(rows)));
+        startAhead = [&, k, next, all = searchRows(rows), loops = rows]() mutable {
+          ahead.start(k, minus, std::move(all), optionsAt(next, std::move(loops)));
           ++st.searchesAhead;
         };
         if (moreLoops || opt.searchAheadAfterSweeps <= 0) std::exchange(startAhead, nullptr)();
@@ -617,8 +618,8 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     // kept in case that fails.
     Index added = 0;
     if (loopRounds < opt.maxGridLoopRounds && !refined.ok && !ex.doubledEdgeLoops.empty()) {
-      for (auto& [k, row] : loopCandidates)
-        if (loopKeys.insert(k).second) loopRows.push_back(std::move(row)), ++added;
+      for (auto& [k, row] : newLoops) loopKeys.insert(k), loopRows.push_back(std::move(row));
+      added = static_cast<Index>(newLoops.size());
       st.gridLoopRows += added;
       if (opt.miqp.log)
         opt.miqp.log("grid loops: " + std::to_string(ex.doubledEdgeLoops.size()) + " of " +
