@@ -450,7 +450,8 @@ typename SplitCholesky<Scalar>::SparseMatrix SplitCholesky<Scalar>::forwardSolve
   const Index k = m.k(), cols = B.cols();
   std::vector<std::vector<Triplet>> interior(2);
   std::vector<Dense<Scalar>> trailing(2);
-  auto run = [&](size_t p) {
+  std::vector<SparseMatrix> Bp(2);  // B's rows in each part (local order)
+  for (size_t p = 0; p < 2; ++p) {
     SplitPart<Scalar>& part = *m.parts[p];
     part.ensureTree();
     std::vector<int> local(static_cast<size_t>(m.n), -1);
@@ -460,20 +461,47 @@ typename SplitCholesky<Scalar>::SparseMatrix SplitCholesky<Scalar>::forwardSolve
       for (typename SparseMatrix::InnerIterator it(B, c); it; ++it)
         if (local[static_cast<size_t>(it.row())] >= 0)
           t.emplace_back(local[static_cast<size_t>(it.row())], c, it.value());
-    SparseMatrix Bp(part.size(), cols);
-    Bp.setFromTriplets(t.begin(), t.end());
-    std::vector<Triplet> w;
-    supernodalForward(*part.L, part.tree, Bp, 0, cols, w);
+    Bp[p].resize(part.size(), cols);
+    Bp[p].setFromTriplets(t.begin(), t.end());
     trailing[p] = Dense<Scalar>::Zero(k, cols);
+  }
+  // Columns first..last of part p's solve, into interior[p] (through `w`) and trailing[p].
+  auto run = [&](size_t p, Index first, Index last, std::vector<Triplet>& w) {
+    SplitPart<Scalar>& part = *m.parts[p];
+    std::vector<Triplet> all;
+    supernodalForward(*part.L, part.tree, Bp[p], first, last, all);
     const Index offset = p == 0 ? 0 : m.parts[0]->interior;
-    for (const Triplet& e : w) {
+    for (const Triplet& e : all) {
       if (e.row() < part.interior)
-        interior[p].emplace_back(offset + e.row(), e.col(), e.value());
+        w.emplace_back(offset + e.row(), e.col(), e.value());
       else
         trailing[p](e.row() - part.interior, e.col()) = e.value();
     }
   };
-  onTwoThreads([&] { run(0); }, [&] { run(1); });
+  // Every column is solved on its own (its workspace is cleared after it), so any split of the
+  // columns between the threads gives the same W. One thread solves the smaller part and the
+  // last columns of the larger one, the other the first columns of the larger part, in
+  // proportion to the parts' factor entries: a part each left the smaller part's thread idle
+  // most of the time (botijo's relaxed Hessian: 1.7M and 3.2M entries).
+  const double size0 = static_cast<double>(m.parts[0]->L->xsize),
+               size1 = static_cast<double>(m.parts[1]->L->xsize);
+  const size_t large = size1 >= size0 ? 1 : 0, small = 1 - large;
+  const double sl = std::max(size0, size1), ss = std::min(size0, size1);
+  // The larger part's columns split..cols go to the smaller part's thread: both then have
+  // about (sl + ss) / 2 entries' worth of columns.
+  const Index split =
+      sl > 0 ? std::clamp<Index>(std::lround(static_cast<double>(cols) * (sl + ss) / (2 * sl)), 0,
+                                 cols)
+             : cols;
+  std::vector<Triplet> head, tail;
+  onTwoThreads(
+      [&] {
+        run(small, 0, cols, interior[small]);
+        run(large, split, cols, tail);
+      },
+      [&] { run(large, 0, split, head); });
+  interior[large] = std::move(head);
+  interior[large].insert(interior[large].end(), tail.begin(), tail.end());
   Dense<Scalar> R = Dense<Scalar>::Zero(k, cols);
   for (Index c = 0; c < cols; ++c)
     for (typename SparseMatrix::InnerIterator it(B, c); it; ++it)

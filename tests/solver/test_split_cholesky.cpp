@@ -116,6 +116,22 @@ TEST(SplitCholesky, ForwardSolveGivesTheInverseQuadraticForm) {
   EXPECT_LE((Eigen::MatrixXd(W) - dense).cwiseAbs().maxCoeff(),
             1e-12 * dense.cwiseAbs().maxCoeff());
   EXPECT_EQ(W.col(local + 1).nonZeros(), 0);
+  // The parts' columns are shared between the threads by the parts' sizes: the rows of the
+  // parts of a column solved alone (another share) are the same bit for bit. (The separator's
+  // rows come from one dense solve of all columns, whose blocking depends on their number.)
+  const Index interiorRows = n - split.separatorSize();
+  for (Index j = 0; j < B.cols(); ++j) {
+    const Eigen::SparseMatrix<double> one = split.forwardSolve(B.middleCols(j, 1));
+    Eigen::SparseMatrix<double>::InnerIterator a(W, j), b(one, 0);
+    for (; a && a.row() < interiorRows; ++a, ++b) {
+      ASSERT_TRUE(b) << "column " << j;
+      EXPECT_EQ(a.row(), b.row());
+      EXPECT_EQ(a.value(), b.value()) << "column " << j << " row " << a.row();
+    }
+    if (b) {
+      EXPECT_GE(b.row(), interiorRows) << "column " << j;
+    }
+  }
 }
 
 TEST(SplitCholesky, IndefiniteMatrixIsReportedAfterTheFallback) {
