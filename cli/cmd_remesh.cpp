@@ -105,6 +105,12 @@ Runner addRemeshCommand(CLI::App& app) {
                   "--dipole-edges)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--finer-target-above", args->options.finerTargetAboveScale,
+                  "A result valid only on a grid at least this many times finer than the "
+                  "target: once more with the target sqrt of that finer, the result with clearly "
+                  "fewer quads kept (0: never)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--max-separators", args->options.maxSeparatorPairs,
                   "... or more than this many in all")
       ->capture_default_str();
@@ -250,6 +256,11 @@ Runner addRemeshCommand(CLI::App& app) {
       if (r.stats.foldRefined)
         std::printf("  quads folded or flipped at scale %g: the target refined around them only\n",
                     r.stats.foldedAtScale);
+      if (r.stats.finerTargetTaken)
+        std::printf(
+            "  the requested target was valid only on a much finer grid: this is the run with "
+            "the target %gx finer (fewer quads)\n",
+            r.stats.finerTargetFactor);
       if (r.stats.localSizingTried && r.stats.localSizingVertices == 0)
         std::printf(
             "  the target refined around boundary loops too small or too close for %g gave no "

@@ -132,8 +132,8 @@ Result remeshArrays(const Positions& vertices, const Indices& faces, double edge
                     std::optional<double> featureAngle, std::optional<Positions> field,
                     std::optional<py::array_t<double, py::array::forcecast>> sizing,
                     std::optional<Indices> featureEdges, bool localSizing, bool foldRefinement,
-                    double dipoleTargetFraction, double timeLimit, std::uint64_t seed,
-                    bool verbose) {
+                    double finerTargetAbove, double dipoleTargetFraction, double timeLimit,
+                    std::uint64_t seed, bool verbose) {
   const PreparedMesh prepared = prepareArrays(vertices, faces);
   remesh::RemeshOptions o = remesh::frontEndDefaults();
   if (field) o.userField = toPositions(*field, "field");  // per face; prepare keeps the faces
@@ -167,6 +167,9 @@ Result remeshArrays(const Positions& vertices, const Indices& faces, double edge
   if (featureAngle) o.features.featureAngleDeg = *featureAngle;
   o.localSizing.enabled = localSizing;
   o.refineAroundFolds = foldRefinement;
+  if (!(finerTargetAbove >= 0))
+    throw Error(ErrorCode::Usage, "finer_target_above: expected a number >= 0");
+  o.finerTargetAboveScale = finerTargetAbove;
   if (!(dipoleTargetFraction >= 0))
     throw Error(ErrorCode::Usage, "dipole_target_fraction: expected a number >= 0");
   o.dipoleTargetFraction = dipoleTargetFraction;
@@ -260,27 +263,28 @@ PYBIND11_MODULE(rmiq, m) {
                std::to_string(r.vertices.shape(0)) + " vertices>";
       });
 
-  m.def(
-      "remesh", &remeshArrays, py::arg("vertices"), py::arg("faces"), py::kw_only(),
-      py::arg("edge_rel") = 0.025, py::arg("edge") = 0.0, py::arg("quads") = 0.0,
-      py::arg("layout") = false, py::arg("alpha") = py::none(), py::arg("features") = true,
-      py::arg("feature_angle") = py::none(), py::arg("field") = py::none(),
-      py::arg("sizing") = py::none(), py::arg("feature_edges") = py::none(),
-      py::arg("local_sizing") = true, py::arg("fold_refinement") = true,
-      py::arg("dipole_target_fraction") = 0.5, py::arg("time_limit") = 30.0, py::arg("seed") = 1,
-      py::arg("verbose") = false,
-      "Triangle mesh (vertices (n, 3), faces (m, 3)) -> verified quad mesh. The options are "
-      "those of `rmiq remesh`: edge_rel (x bounding-box diagonal), edge (absolute; overrides "
-      "edge_rel), quads (approximate count; overrides both), layout (edge_rel 0.2, alpha 0.1), "
-      "alpha (0.5: isotropic), features (detect sharp edges), feature_angle (degrees), "
-      "field ((m, 3): a cross direction per face instead of the smoothest field), sizing "
-      "((n,): target edge length per vertex), feature_edges ((k, 2) vertex pairs kept as "
-      "quad edges), local_sizing (False: never refine the target around holes too small or too "
-      "close for it), fold_refinement (False: no run with the target refined around quads that "
-      "folded at some scale), dipole_target_fraction (opposite cones closer than this fraction of "
-      "the target edge length cancel; 0: only those 2 edges apart), time_limit (seconds of the "
-      "search), seed (of the sampled distances), verbose (stage lines on stderr). Bad input "
-      "raises rmiq.Error.");
+  m.def("remesh", &remeshArrays, py::arg("vertices"), py::arg("faces"), py::kw_only(),
+        py::arg("edge_rel") = 0.025, py::arg("edge") = 0.0, py::arg("quads") = 0.0,
+        py::arg("layout") = false, py::arg("alpha") = py::none(), py::arg("features") = true,
+        py::arg("feature_angle") = py::none(), py::arg("field") = py::none(),
+        py::arg("sizing") = py::none(), py::arg("feature_edges") = py::none(),
+        py::arg("local_sizing") = true, py::arg("fold_refinement") = true,
+        py::arg("finer_target_above") = 4.0, py::arg("dipole_target_fraction") = 0.5,
+        py::arg("time_limit") = 30.0, py::arg("seed") = 1, py::arg("verbose") = false,
+        "Triangle mesh (vertices (n, 3), faces (m, 3)) -> verified quad mesh. The options are "
+        "those of `rmiq remesh`: edge_rel (x bounding-box diagonal), edge (absolute; overrides "
+        "edge_rel), quads (approximate count; overrides both), layout (edge_rel 0.2, alpha 0.1), "
+        "alpha (0.5: isotropic), features (detect sharp edges), feature_angle (degrees), "
+        "field ((m, 3): a cross direction per face instead of the smoothest field), sizing "
+        "((n,): target edge length per vertex), feature_edges ((k, 2) vertex pairs kept as "
+        "quad edges), local_sizing (False: never refine the target around holes too small or too "
+        "close for it), fold_refinement (False: no run with the target refined around quads that "
+        "folded at some scale), finer_target_above (a result valid only on a grid this many times "
+        "finer is tried at a target sqrt of that finer; 0: never), dipole_target_fraction "
+        "(opposite cones closer than this fraction of "
+        "the target edge length cancel; 0: only those 2 edges apart), time_limit (seconds of the "
+        "search), seed (of the sampled distances), verbose (stage lines on stderr). Bad input "
+        "raises rmiq.Error.");
   m.def("check", &checkArrays, py::arg("vertices"), py::arg("faces"),
         py::arg("reference_vertices") = py::none(), py::arg("reference_faces") = py::none(),
         py::kw_only(), py::arg("seed") = 1,

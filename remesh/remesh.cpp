@@ -480,6 +480,17 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
         timer.run("extract", [&] { return extract::extractQuadMesh(out.integerMap, opt.extract); });
     out.extractStats = ex.stats;
     out.quads = std::move(ex.quads);
+    // More quads than the run may return (a retry that can only replace a result of half as
+    // many, RemeshOptions::replacementQuadBudget): its finer grids would have more still. (A
+    // poor map can have many more quads than its scale asks for: rolling_stage --layout's
+    // finer-target retry, 31798 quads for a budget of 3624, 1.7 s of untangling.)
+    if (static_cast<double>(out.quads.numFaces()) > opt.miqp.maxQuads) {
+      out.valid = false;
+      out.message = std::to_string(out.quads.numFaces()) + " quads, more than the budget of " +
+                    std::to_string(static_cast<long>(opt.miqp.maxQuads));
+      if (opt.miqp.log) opt.miqp.log("attempt " + std::to_string(attempt + 1) + ": " + out.message);
+      break;
+    }
     st.placementWalkFailures = 0;
     timer.run("place", [&] {
       for (Index v = 0; v < out.quads.numVertices(); ++v) {
@@ -943,6 +954,45 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     }
   }
   r.stats.foldRefined = foldRefined;
+  // Valid only on a grid s times finer than the uniform target: once more with the target
+  // sqrt(s) times finer (RemeshOptions::finerTargetAboveScale).
+  const double resultScale = r.stats.scale;
+  if (r.valid && opt.finerTargetAboveScale > 0 && resultScale >= opt.finerTargetAboveScale * (1 - 1e-9) &&
+      !foldRefined && !keptLocal && opt.sizing.vertexSizing.empty()) {
+    const double factor = std::sqrt(resultScale);
+    if (opt.miqp.log)
+      opt.miqp.log("valid at scale " + std::to_string(resultScale) +
+                   " of the target: again with the target " + std::to_string(factor) + "x finer");
+    RemeshOptions finer = opt;
+    // With the sharp edges as in the result only (the other run again is its cost twice:
+    // Input_wheel's relaxed stage takes 10 s).
+    if (r.stats.sharpFeaturesDropped)
+      finer.features.detectSharpEdges = false;
+    else
+      finer.dropFeaturesOnFailure = false;
+    finer.sizing.edgeLength = uniform / factor;
+    finer.targetQuads = 0;
+    const double keepBelow = opt.finerTargetMaxQuadRatio * r.quads.numFaces();
+    finer.miqp.maxQuads = std::min(finer.miqp.maxQuads, opt.replacementQuadBudget * keepBelow);
+    r.stats.finerTargetFactor = factor;
+    try {
+      RemeshResult a = remeshRuns(mesh, conn, shared, finer);
+      if (a.valid) r.stats.finerTargetQuads = a.quads.numFaces();
+      if (a.valid && a.quads.numFaces() < keepBelow) {
+        // Sizes as requested: the run's grid relative to the caller's target.
+        a.stats.finerTargetFactor = factor;
+        a.stats.finerTargetTaken = true;
+        a.stats.finerTargetQuads = a.quads.numFaces();
+        a.stats.scale *= factor;
+        a.stats.requestedEdgeLength = r.stats.requestedEdgeLength;
+        a.stats.requestedQuads = r.stats.requestedQuads;
+        a.stats.foldedAt = std::move(r.stats.foldedAt);
+        a.stats.foldedAtScale = r.stats.foldedAtScale;
+        r = std::move(a);
+      }
+    } catch (const Error&) {  // the first valid result stands
+    }
+  }
   // Stage 9's sampled distances, of the returned result only: they do not enter any verdict,
   // and a ladder that goes on after a valid attempt (grid loops, fold refinement) measured
   // 0.2 s per attempt in vain on botijo.

@@ -59,6 +59,19 @@ struct RemeshOptions {
   Index foldRefinementMaxQuads = 16;
   double foldRefinementMinClimb = 2.0;  // "at least twice as fine"
   double foldRefinementGrowth = 0.5;
+  // A result of the uniform target valid only on a grid s >= this many times finer is tried
+  // once more with the target sqrt(s) times finer, whose own search starts from its own
+  // relaxed map and separators; the result with fewer quads is returned (replacementQuadBudget
+  // applies). A coarse target's ladder scales the whole grid of a map made for that target, so
+  // a coarser request could give more quads than a finer one (Input_wheel edge-rel 0.05 at
+  // scale 16: 114367 quads, 0.025: 30953; rolling_stage --layout at 8: 1812, 0.2: 355).
+  // 0: never.
+  double finerTargetAboveScale = 4.0;
+  // ... kept only with fewer than this fraction of the quads: a run that costs as much again
+  // must give clearly fewer (deckel --layout: 1558 -> 1393 quads, scaled Jacobian min 0.24 ->
+  // 0.02, is not taken; rolling_stage --layout 1812 -> 625, fertility 0.2 368 -> 235 and
+  // Input_wheel 0.05 114367 -> 15772 are).
+  double finerTargetMaxQuadRatio = 0.75;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
   std::vector<std::array<Index, 2>> userFeatureEdges;  // extra feature edges (vertex pairs)
@@ -241,7 +254,12 @@ struct RemeshStats {
   std::vector<Vec3> foldedAt;
   double foldedAtScale = 0;
   bool foldRefined = false;  // the result is the run with the target refined around foldedAt
-  double scale = 1;          // 2^k of the primal heuristic (1 = the requested size)
+  // The retry of RemeshOptions::finerTargetAboveScale: its target's factor (0: not tried), and
+  // whether the result is that run (then `scale` is its grid relative to the requested target).
+  double finerTargetFactor = 0;
+  bool finerTargetTaken = false;
+  Index finerTargetQuads = 0;  // that run's quads (0: no valid result)
+  double scale = 1;            // 2^k of the primal heuristic (1 = the requested size)
   std::vector<std::pair<std::string, double>> stageSeconds;
 };
 

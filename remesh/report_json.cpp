@@ -47,6 +47,9 @@ nlohmann::json toJson(const RemeshResult& r, const InputSummary& input) {
                {"local_sizing_vertices", s.localSizingVertices},
                {"local_sizing_min_edge_length", s.localSizingMinEdgeLength},
                {"local_sizing_base_edge_length", s.localSizingBaseEdgeLength},
+               {"finer_target_factor", s.finerTargetFactor},
+               {"finer_target_taken", s.finerTargetTaken},
+               {"finer_target_quads", s.finerTargetQuads},
                {"achieved_quads", r.quadCheck.quads},
                {"scale", s.scale}};
   if (!r.integerMap.uv.empty()) j["map"] = verify::toJson(r.mapCheck)["map"];

@@ -569,3 +569,49 @@ TEST(Remesh, RetriesStopShortOfMoreQuadsThanTheResultTheyCouldReplace) {
       static_cast<int>(x.r.quads.numFaces()), static_cast<int>(attemptQuads.size()), most,
       x.seconds);
 }
+
+// A result valid only on a grid s times finer than the target is tried once more with the
+// target sqrt(s) times finer (RemeshOptions::finerTargetAboveScale) and replaced only by
+// clearly fewer quads. genus(3) at edge-rel 0.45 is valid at scale 2 (38 quads), its retry at
+// the target sqrt 2 times finer has more: the result stays the first run's, bit for bit; with
+// any valid retry kept, the result is the retry's, its sizes relative to the requested target.
+TEST(Remesh, AResultOnAMuchFinerGridIsTriedAtAFinerTarget) {
+  const TriMesh mesh = examples::genus(3);
+  remesh::RemeshOptions o = fastOptions(0.45);
+  o.finerTargetAboveScale = 0;
+  const remesh::RemeshResult first = remesh::remesh(mesh, o);
+  expectValidRemesh(mesh, first, "genus3 edge-rel 0.45");
+  ASSERT_GE(first.stats.scale, 2.0 * (1 - 1e-9));  // (the case needs a climb)
+  EXPECT_EQ(first.stats.finerTargetFactor, 0);
+
+  o.finerTargetAboveScale = first.stats.scale * 1.01;  // above the result's scale: no retry
+  EXPECT_EQ(remesh::remesh(mesh, o).stats.finerTargetFactor, 0);
+
+  o.finerTargetAboveScale = first.stats.scale;
+  const remesh::RemeshResult again = remesh::remesh(mesh, o);
+  expectValidRemesh(mesh, again, "genus3 edge-rel 0.45, finer target tried");
+  EXPECT_DOUBLE_EQ(again.stats.finerTargetFactor, std::sqrt(first.stats.scale));
+  if (again.stats.finerTargetTaken) {
+    EXPECT_LT(again.quads.numFaces(), o.finerTargetMaxQuadRatio * first.quads.numFaces());
+  } else {  // the first run's result, unchanged
+    EXPECT_EQ(again.quads.corners, first.quads.corners);
+    EXPECT_EQ(again.quads.positions, first.quads.positions);
+    EXPECT_EQ(again.stats.scale, first.stats.scale);
+  }
+
+  o.finerTargetMaxQuadRatio = 1e9;  // any valid retry replaces the result
+  const remesh::RemeshResult taken = remesh::remesh(mesh, o);
+  expectValidRemesh(mesh, taken, "genus3 edge-rel 0.45, finer target kept");
+  ASSERT_TRUE(taken.stats.finerTargetTaken);
+  EXPECT_EQ(taken.stats.finerTargetQuads, taken.quads.numFaces());
+  EXPECT_EQ(taken.stats.requestedEdgeLength, first.stats.requestedEdgeLength);
+  EXPECT_EQ(taken.stats.requestedQuads, first.stats.requestedQuads);
+  // Its grid relative to the requested target: the retry's scale times the factor.
+  EXPECT_GE(taken.stats.scale, taken.stats.finerTargetFactor * (1 - 1e-9));
+  EXPECT_NEAR(taken.stats.achievedEdgeLength * taken.stats.scale,
+              first.stats.achievedEdgeLength * first.stats.scale,
+              0.5 * first.stats.achievedEdgeLength * first.stats.scale);
+  std::printf("[remesh] genus3 edge-rel 0.45: %d quads at scale %g; retry at %gx: %d quads\n",
+              static_cast<int>(first.quads.numFaces()), first.stats.scale,
+              taken.stats.finerTargetFactor, static_cast<int>(taken.quads.numFaces()));
+}
