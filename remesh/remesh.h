@@ -61,16 +61,16 @@ struct RemeshOptions {
   double foldRefinementGrowth = 0.5;
   // A result of the uniform target valid only on a grid s >= this many times finer is tried
   // once more with the target sqrt(s) times finer, whose own search starts from its own
-  // relaxed map and separators; the result with fewer quads is returned (replacementQuadBudget
-  // applies). A coarse target's ladder scales the whole grid of a map made for that target, so
-  // a coarser request could give more quads than a finer one (Input_wheel edge-rel 0.05 at
-  // scale 16: 114367 quads, 0.025: 30953; rolling_stage --layout at 8: 1812, 0.2: 355).
-  // 0: never.
+  // relaxed map and separators, with the result's choice about the detected sharp edges (one
+  // run, not both: Input_wheel's relaxed stage takes 10 s); replacementQuadBudget applies. A
+  // coarse target's ladder scales the whole grid of a map made for that target, so a coarser
+  // request could give more quads than a finer one (Input_wheel edge-rel 0.05 at scale 16:
+  // 114367 quads, 0.025: 30953). 0: never.
   double finerTargetAboveScale = 4.0;
-  // ... kept only with fewer than this fraction of the quads: a run that costs as much again
-  // must give clearly fewer (deckel --layout: 1558 -> 1393 quads, scaled Jacobian min 0.24 ->
-  // 0.02, is not taken; rolling_stage --layout 1812 -> 625, fertility 0.2 368 -> 235 and
-  // Input_wheel 0.05 114367 -> 15772 are).
+  // ... and its result returned only with fewer than this fraction of the quads: a run that
+  // costs as much again must give clearly fewer (deckel --layout: 1558 -> 1393 quads, scaled
+  // Jacobian min 0.24 -> 0.02, is not taken; fertility 0.2 368 -> 235 and Input_wheel 0.05
+  // 114367 -> 15772 are).
   double finerTargetMaxQuadRatio = 0.75;
   double alpha = 0.5;                                  // anisotropy of E2 and E4
   field::FeatureOptions features;                      // sharp-edge detection (angle, noise filter)
