@@ -78,6 +78,9 @@ Runner addRemeshCommand(CLI::App& app) {
   sub->add_option("--field", args->field, "Use this cross field (one 3D direction per face)");
   sub->add_option("--sizing", args->sizing,
                   "Per-vertex target edge lengths (one number per input vertex)");
+  sub->add_flag("!--no-search-ahead", args->options.searchAhead,
+                "Do not run the next attempt's search on the second core while an attempt is "
+                "untangled and checked (the same result, later)");
   sub->add_flag("!--no-fold-refinement", args->options.refineAroundFolds,
                 "When a few quads fold or flip at one scale and the result needs a grid twice "
                 "as fine, do not try the target refined around those quads only");
