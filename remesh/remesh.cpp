@@ -957,8 +957,9 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
   // Valid only on a grid s times finer than the uniform target: once more with the target
   // sqrt(s) times finer (RemeshOptions::finerTargetAboveScale).
   const double resultScale = r.stats.scale;
-  if (r.valid && opt.finerTargetAboveScale > 0 && resultScale >= opt.finerTargetAboveScale * (1 - 1e-9) &&
-      !foldRefined && !keptLocal && opt.sizing.vertexSizing.empty()) {
+  if (r.valid && opt.finerTargetAboveScale > 0 &&
+      resultScale >= opt.finerTargetAboveScale * (1 - 1e-9) && !foldRefined && !keptLocal &&
+      opt.sizing.vertexSizing.empty()) {
     const double factor = std::sqrt(resultScale);
     if (opt.miqp.log)
       opt.miqp.log("valid at scale " + std::to_string(resultScale) +
@@ -974,24 +975,26 @@ RemeshResult remesh(const TriMesh& mesh, const RemeshOptions& opt) {
     finer.targetQuads = 0;
     const double keepBelow = opt.finerTargetMaxQuadRatio * r.quads.numFaces();
     finer.miqp.maxQuads = std::min(finer.miqp.maxQuads, opt.replacementQuadBudget * keepBelow);
-    r.stats.finerTargetFactor = factor;
+    Index retryQuads = 0;  // of its valid result
+    bool taken = false;
     try {
       RemeshResult a = remeshRuns(mesh, conn, shared, finer);
-      if (a.valid) r.stats.finerTargetQuads = a.quads.numFaces();
-      if (a.valid && a.quads.numFaces() < keepBelow) {
+      if (a.valid) retryQuads = a.quads.numFaces();
+      if (a.valid && retryQuads < keepBelow) {
         // Sizes as requested: the run's grid relative to the caller's target.
-        a.stats.finerTargetFactor = factor;
-        a.stats.finerTargetTaken = true;
-        a.stats.finerTargetQuads = a.quads.numFaces();
         a.stats.scale *= factor;
         a.stats.requestedEdgeLength = r.stats.requestedEdgeLength;
         a.stats.requestedQuads = r.stats.requestedQuads;
         a.stats.foldedAt = std::move(r.stats.foldedAt);
         a.stats.foldedAtScale = r.stats.foldedAtScale;
         r = std::move(a);
+        taken = true;
       }
     } catch (const Error&) {  // the first valid result stands
     }
+    r.stats.finerTargetFactor = factor;
+    r.stats.finerTargetQuads = retryQuads;
+    r.stats.finerTargetTaken = taken;
   }
   // Stage 9's sampled distances, of the returned result only: they do not enter any verdict,
   // and a ladder that goes on after a valid attempt (grid loops, fold refinement) measured
