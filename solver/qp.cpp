@@ -12,6 +12,7 @@
 #include "solver/cholesky.h"
 #include "solver/dense_cholesky.h"
 #include "solver/elimination.h"
+#include "solver/nonnegative_qp.h"
 #include "solver/normal_matrix.h"
 #include "solver/qp.h"
 
@@ -91,6 +92,8 @@ struct QpSession::Impl {
   // Lazy loops append inequalities: L^-1 P C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable SparseMatrix cachedW;
+  mutable Vector cachedZ;           // their multipliers in the last solve
+  mutable Eigen::MatrixXd cachedK;  // W' W (kept for the active set's rounds only)
   mutable Eigen::SparseMatrix<double, Eigen::RowMajor> Trows;  // T by rows, built on first use
 };
 
@@ -519,9 +522,16 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const double scaleD = 1.0 + session.h.lpNorm<Eigen::Infinity>();
   const double scaleP = 1.0 + d.lpNorm<Eigen::Infinity>();
   // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
+  // From minActiveSetInSpanRows rows on, the dual active set solves the k x k problem (one
+  // factor updated, started from the last multipliers of the session) instead of the interior
+  // point, and more rows stay in the low-rank form.
+  const bool activeSetInSpan = C.rows() >= opt.minActiveSetInSpanRows;
+  const double lowRankSize = static_cast<double>(C.rows()) * static_cast<double>(T.cols());
   const bool lowRank =
-      allowLowRank && C.rows() <= T.cols() && C.rows() <= opt.maxLowRankRows &&
-      static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
+      allowLowRank && C.rows() <= T.cols() &&
+      (activeSetInSpan
+           ? C.rows() <= opt.maxActiveSetInSpanRows && lowRankSize <= opt.maxActiveSetInSpanLowRank
+           : C.rows() <= opt.maxLowRankRows && lowRankSize <= opt.maxDenseLowRank);
   IpmState st;
   if (session.activeSet()) {
     const ActiveSetResult as =
@@ -550,14 +560,37 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     } else {
       W = session.cachedW.leftCols(k);
     }
-    const Eigen::MatrixXd K = gramMatrix(W);
+    // (the active set keeps K between the rounds and forms only the new rows' products)
+    const bool extend = activeSetInSpan && old > 0 &&
+                        session.cachedK.rows() == static_cast<Index>(session.cachedRows.size());
+    Eigen::MatrixXd K = extend ? gramMatrixExtended(session.cachedK, old, W) : gramMatrix(W);
+    session.cachedK.resize(0, 0);
     const SparseMatrix Ct = C.transpose();
+    const Vector b = d - C * y;
     Vector a;
-    interiorPointInSpan(K, d - C * y, Ct, opt, scaleD, scaleP, a, st);
-    restoreBest(st, a, opt);
+    bool solved = false;
+    if (activeSetInSpan) {
+      NonnegativeQpOptions nno;
+      nno.feasibilityTolerance = opt.tolerance * scaleP;
+      NonnegativeQpResult nn = solveNonnegativeQp(
+          K, b, session.cachedZ.head(std::min<Index>(old, session.cachedZ.size())), nno);
+      if (nn.solved) {
+        solved = true;
+        a = std::move(nn.z);
+        st.status = QpStatus::Optimal;
+        st.iterations = nn.iterations;
+        st.z = a;
+      }
+    }
+    if (!solved) {  // (the active set stops on violated rows dependent on the free ones)
+      interiorPointInSpan(K, b, Ct, opt, scaleD, scaleP, a, st);
+      restoreBest(st, a, opt);
+    }
     y += session.chol.solve(Vector(Ct * a));  // H^-1 C^T a
     session.cachedRows = rows;
     session.cachedW = std::move(W);
+    session.cachedZ = st.z;
+    if (activeSetInSpan) session.cachedK = std::move(K);
   } else {
     interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
     restoreBest(st, y, opt);

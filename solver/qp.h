@@ -5,6 +5,9 @@
 // integer relations stay exact), the reduced problem is symmetric positive definite and is
 // solved by one sparse Cholesky factorization, or, with inequalities, by a primal-dual
 // interior-point method whose every step is one factorization of the same sparsity pattern.
+// With few inequalities (k) the steps are dense k x k systems on the one factorization of the
+// Hessian; from QpOptions::minActiveSetInSpanRows rows on, that k x k dual is solved by an
+// active set instead (solver/nonnegative_qp.h), warm-started across a lazy loop's rounds.
 #pragma once
 #include <Eigen/Sparse>
 #include <chrono>
@@ -46,6 +49,11 @@ struct QpOptions {
   // the sparse M is factorized at every iteration instead.
   double maxDenseLowRank = 1e8;  // 1.2 GB of L^-1 P C^T at most (if it filled in)
   Index maxLowRankRows = 2000;   // and at most this many inequalities
+  // From this many inequalities on, the low-rank k x k problem is solved by a dual active set
+  // (solver/nonnegative_qp.h) started from the session's last multipliers, up to these sizes.
+  Index minActiveSetInSpanRows = 1000;
+  Index maxActiveSetInSpanRows = 6000;  // 2 x 288 MB of dense k x k matrices
+  double maxActiveSetInSpanLowRank = 4e8;  // (L^-1 P C^T fills little: Input_wheel 2.7M of 1.9e8)
   // At most this many unknowns (after eliminating the equalities): the dense dual active-set
   // method instead of the interior point (exact infeasibility, no trouble with feasible sets
   // without interior; the branch-and-bound nodes and small meshes).

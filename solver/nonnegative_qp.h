@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// The dual of a QP with few inequalities: min 1/2 z'Kz - b'z subject to z >= 0, K = C H^-1 C'
+// dense symmetric positive semidefinite (solver/qp.cpp's low-rank path: the multipliers of the
+// rows C y >= d, and Kz - b = C y - d their slacks). A primal active-set method (Lawson and
+// Hanson's NNLS, for a quadratic): the free set's Cholesky factor is extended by blocks and
+// downdated by Givens rotations, so a lazy loop's next solve starts from the last multipliers
+// and costs a few updates of one factor instead of an interior point's dense k x k
+// factorization at each of its 15-20 iterations.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mesh/types.h"
+#include "solver/qp.h"
+
+namespace rmiq::solver {
+
+struct NonnegativeQpOptions {
+  // Optimal once every slack (Kz - b)_i of a bound z_i = 0 is at least -feasibilityTolerance.
+  double feasibilityTolerance = 1e-10;
+  // A row joins the free set only if its part orthogonal to the free rows keeps at least this
+  // fraction of its squared norm (K_ii): dependent rows would make the factor singular.
+  double dependenceTolerance = 1e-10;
+  int maxIterations = 20000;     // free-set changes (each adds a block or removes rows)
+  int maxBlock = 32;             // violated rows added at once (the most violated)
+  double startThreshold = 1e-6;  // start multipliers below this times the largest are 0
+};
+
+struct NonnegativeQpResult {
+  bool solved = false;  // false: stopped (dependent violated rows, or the iteration limit)
+  Vector z;
+  int iterations = 0;
+  Index freeRows = 0;  // positive multipliers of the result
+  std::string message;
+};
+
+// `start` (optional, any size up to K's): multipliers to start from (a previous solve with the
+// first rows); negative and tiny ones (NonnegativeQpOptions::startThreshold) are taken as 0.
+NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b,
+                                       const Vector& start,
+                                       const NonnegativeQpOptions& options = {});
+
+}  // namespace rmiq::solver
