@@ -133,6 +133,13 @@ Index singularCount(const decimate::DecimatedMap& minus) {
   return n;
 }
 
+// The pairs round 0 may have: maxPairsPerSingular per singular vertex, at most maxPairs.
+size_t pairBudget(const decimate::DecimatedMap& minus, const SeparatorStageOptions& opt) {
+  return static_cast<size_t>(
+      std::max(1.0, std::min(static_cast<double>(opt.maxPairs),
+                             std::floor(opt.maxPairsPerSingular * singularCount(minus)))));
+}
+
 // The smallest s = 2^(k/2) at which at most maxPairsPerSingular * (singular vertices) (and at
 // most maxPairs) of the
 // paths stay shorter than the radius: the relaxation scales linearly with the problem's scale
@@ -140,9 +147,7 @@ Index singularCount(const decimate::DecimatedMap& minus) {
 double densityScale(const decimate::DecimatedMap& minus,
                     const std::vector<separate::ConePath>& paths,
                     const SeparatorStageOptions& opt) {
-  const auto budget = static_cast<size_t>(
-      std::max(1.0, std::min(static_cast<double>(opt.maxPairs),
-                             std::floor(opt.maxPairsPerSingular * singularCount(minus)))));
+  const size_t budget = pairBudget(minus, opt);
   if (paths.size() <= budget) return 1;
   std::vector<double> length;
   for (const separate::ConePath& p : paths) length.push_back(p.length);
@@ -190,14 +195,32 @@ SeparatorStage computeSeparators(const decimate::DecimatedMap& minus, const Grid
     st.rounds = round + 1;
     separate::SeparatorStats ss;
     const auto t0 = std::chrono::steady_clock::now();
-    const auto paths = separate::closeConePairs(seamlessMesh(minus, g, r.x), opt.search, &ss);
+    const separate::SeamlessMesh mesh = seamlessMesh(minus, g, r.x);
+    std::vector<separate::ConePath> paths;
+    bool quarterRadius = false;
+    if (round == 0 && opt.quarterRadiusFirst) {
+      // Too many pairs for the requested size show at a quarter of the radius already (all
+      // pairs of Input_wheel edge-rel 0.1 with its sharp edges: 100310, 1.8 s). Then the
+      // budget's shortest paths are all among them, so the scale is the same.
+      separate::SeparatorOptions quarter = opt.search;
+      quarter.radius /= 4;
+      paths = separate::closeConePairs(mesh, quarter, &ss);
+      quarterRadius = paths.size() > pairBudget(minus, opt);
+      if (!quarterRadius) {
+        ss = {};
+        paths = separate::closeConePairs(mesh, opt.search, &ss);
+      }
+    } else {
+      paths = separate::closeConePairs(mesh, opt.search, &ss);
+    }
     const double searchSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (round == 0) {
       st.scale = densityScale(minus, paths, opt);
       if (st.scale > 1) {
         if (opt.log)
-          opt.log("separators: " + std::to_string(paths.size()) + " close pairs for " +
+          opt.log("separators: " + std::to_string(paths.size()) + " close pairs" +
+                  (quarterRadius ? " within a quarter of the radius" : "") + " for " +
                   std::to_string(singularCount(minus)) +
                   " singular vertices, too many for the requested size: scale " +
                   std::to_string(st.scale));

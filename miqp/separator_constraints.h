@@ -65,6 +65,10 @@ struct SeparatorStageOptions {
   // hundreds of terms; the separator stage then took 80 s and a relaxation of the search
   // over 15 s). plane_holes 0.05 has 2501, the other meshes of the corpus fewer than 700.
   Index maxPairs = 3000;
+  // Round 0 first searches a quarter of the radius (1/16 of the area to unfold): when that
+  // already finds more pairs than the budget, their shortest name the same scale as all pairs
+  // would (Input_wheel edge-rel 0.1 with its sharp edges: 1.8 -> 0.3 s for scale 22.6).
+  bool quarterRadiusFirst = true;
   // separatorConstraints: rows on both axes from this smaller component (off by default)
   double diagonalThreshold = std::numeric_limits<double>::infinity();
   std::function<void(const std::string&)> log;  // optional: one line per round (rmiq -v)

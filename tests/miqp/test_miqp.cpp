@@ -413,6 +413,24 @@ TEST(Separators, TooManyClosePairsNameALargerScale) {
   const miqp::SeparatorStage at =
       miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d, po), so, miqp::MiqpOptions().qp);
   EXPECT_EQ(at.scale, 1.0);
+  // The search at a quarter of the radius first names the scale that all pairs name, for
+  // budgets it decides (a few pairs) and budgets it leaves to the full search.
+  int decidedByQuarter = 0;
+  for (double perSingular : {0.01, 0.05, 0.2, 1.0, 4.0}) {
+    miqp::SeparatorStageOptions first = so, all = so;
+    first.maxPairsPerSingular = all.maxPairsPerSingular = perSingular;
+    all.quarterRadiusFirst = false;
+    std::string log;
+    first.log = [&](const std::string& line) { log += line; };
+    const miqp::GridProblem g = miqp::buildGridProblem(m.d);
+    const miqp::SeparatorStage a = miqp::computeSeparators(m.d, g, first, miqp::MiqpOptions().qp);
+    const miqp::SeparatorStage b = miqp::computeSeparators(m.d, g, all, miqp::MiqpOptions().qp);
+    EXPECT_EQ(a.scale, b.scale) << perSingular;
+    EXPECT_EQ(a.rows.size(), b.rows.size()) << perSingular;
+    decidedByQuarter += log.find("within a quarter of the radius") != std::string::npos;
+  }
+  EXPECT_GT(decidedByQuarter, 0);
+  EXPECT_LT(decidedByQuarter, 5);
   // The default budget keeps the requested scale on this mesh.
   const miqp::SeparatorStage normal =
       miqp::computeSeparators(m.d, miqp::buildGridProblem(m.d), {}, miqp::MiqpOptions().qp);
