@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "solver/cholesky.h"
 
-#include <algorithm>
-
 #include <new>
 
 #ifdef RMIQ_HAVE_CHOLMOD
@@ -107,50 +105,6 @@ Eigen::MatrixXd gramMatrix(const SparseMatrix& W) {
       for (Index b = begin; b <= a; ++b) K(col[a], col[b]) += val[a] * val[b];
   }
   for (Index j = 0; j < k; ++j)
-    for (Index i = 0; i < j; ++i) K(i, j) = K(j, i);
-  return K;
-}
-
-Eigen::MatrixXd gramMatrixExtended(const Eigen::MatrixXd& Kold, Index old, const SparseMatrix& W) {
-  const Index k = W.cols();
-  old = std::min(old, k);
-  if (old == 0) return gramMatrix(W);
-  const Index fresh = k - old;
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(k, k);
-  K.topLeftCorner(old, old) = Kold.topLeftCorner(old, old);
-  if (fresh == 0) return K;
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> R = W;
-  // Rows with many new entries go through one dense product (as in gramMatrix).
-  std::vector<Index> longRows;
-  for (Index r = 0; r < R.rows(); ++r) {
-    const Index begin = R.outerIndexPtr()[r], end = R.outerIndexPtr()[r + 1];
-    const Index firstNew = static_cast<Index>(
-        std::lower_bound(R.innerIndexPtr() + begin, R.innerIndexPtr() + end, old) -
-        R.innerIndexPtr());
-    if (4 * (end - firstNew) > fresh && 4 * (end - begin) > k) longRows.push_back(r);
-  }
-  if (!longRows.empty()) {
-    const Index nl = static_cast<Index>(longRows.size());
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(nl, k);
-    for (Index i = 0; i < nl; ++i)
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, longRows[i]); it; ++it)
-        D(i, it.col()) = it.value();
-    K.bottomRows(fresh).noalias() += D.rightCols(fresh).transpose() * D;
-  }
-  size_t next = 0;
-  for (Index r = 0; r < R.rows(); ++r) {
-    if (next < longRows.size() && longRows[next] == r) {
-      ++next;
-      continue;
-    }
-    const Index begin = R.outerIndexPtr()[r], end = R.outerIndexPtr()[r + 1];
-    const int* col = R.innerIndexPtr();
-    const double* val = R.valuePtr();
-    const Index firstNew = static_cast<Index>(std::lower_bound(col + begin, col + end, old) - col);
-    for (Index a = firstNew; a < end; ++a)  // (col[a], col[b]) with col[a] new, below the diagonal
-      for (Index b = begin; b <= a; ++b) K(col[a], col[b]) += val[a] * val[b];
-  }
-  for (Index j = old; j < k; ++j)  // the new rows' lower part mirrored
     for (Index i = 0; i < j; ++i) K(i, j) = K(j, i);
   return K;
 }

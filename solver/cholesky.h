@@ -38,8 +38,5 @@ class SparseCholesky {
 // long rows go through one dense product, the short ones by their outer products; a generic
 // sparse product spent 1-1.9 s per lazy round on Input_wheel (1100-1560 columns, 2M entries).
 Eigen::MatrixXd gramMatrix(const SparseMatrix& W);
-// The same for W = [W_old W_new] given W_old' W_old (the top-left old x old block of `Kold`):
-// only the products with the new columns are formed (a lazy loop's next round).
-Eigen::MatrixXd gramMatrixExtended(const Eigen::MatrixXd& Kold, Index old, const SparseMatrix& W);
 
 }  // namespace rmiq::solver

@@ -13,13 +13,16 @@ namespace {
 // block of a buffer that grows with F.
 class FreeSetFactor {
  public:
-  explicit FreeSetFactor(Index m) : m_(m) {}
+  FreeSetFactor(const NonnegativeQpColumns& K) : K_(K), m_(K.size()) {}
   Index size() const { return static_cast<Index>(free_.size()); }
   const std::vector<Index>& free() const { return free_; }
 
+  // K(F, j) for the free rows F.
+  Vector freePart(Index j) const { return K_.block(free_, {j}).col(0); }
+
   // Appends the rows `cand` (in order) that are independent of the free ones and of each other;
   // returns how many were appended.
-  Index append(const Eigen::MatrixXd& K, const std::vector<Index>& cand, double depTol) {
+  Index append(const std::vector<Index>& cand, double depTol) {
     const Index f = size(), k = static_cast<Index>(cand.size());
     if (k == 0) return 0;
     if (f + k > L_.rows()) {  // grown by doubling (the free set is often a small part of m)
@@ -28,15 +31,16 @@ class FreeSetFactor {
       grown.topLeftCorner(f, f) = L_.topLeftCorner(f, f);
       L_.swap(grown);
     }
+    std::vector<Index> rows = free_;
+    rows.insert(rows.end(), cand.begin(), cand.end());
+    const Eigen::MatrixXd Kc = K_.block(rows, cand);  // K(F, V) above K(V, V)
     // X = L11^-1 K_FV (one block triangular solve), S = K_VV - X'X: the candidates' Schur
     // complement, factorized column by column skipping dependent ones.
-    Eigen::MatrixXd X(f, k);
-    for (Index j = 0; j < k; ++j)
-      for (Index i = 0; i < f; ++i) X(i, j) = K(free_[i], cand[j]);
+    Eigen::MatrixXd X = Kc.topRows(f);
     if (f > 0) L_.topLeftCorner(f, f).triangularView<Eigen::Lower>().solveInPlace(X);
     Eigen::MatrixXd S(k, k);
     for (Index j = 0; j < k; ++j)
-      for (Index i = j; i < k; ++i) S(i, j) = K(cand[i], cand[j]);
+      for (Index i = j; i < k; ++i) S(i, j) = Kc(f + i, j);
     if (f > 0) S.triangularView<Eigen::Lower>() -= X.transpose() * X;
     std::vector<Index> kept;  // positions in cand of the accepted ones
     Eigen::MatrixXd N(k, k);  // new rows of L (accepted columns only, compacted)
@@ -45,7 +49,7 @@ class FreeSetFactor {
       const Index a = static_cast<Index>(kept.size());
       double pivot = S(j, j);
       for (Index t = 0; t < a; ++t) pivot -= N(j, t) * N(j, t);
-      if (!(pivot > depTol * std::max(K(cand[j], cand[j]), 1e-300))) continue;
+      if (!(pivot > depTol * std::max(Kc(f + j, j), 1e-300))) continue;
       const double l = std::sqrt(pivot);
       N(j, a) = l;
       for (Index i = j + 1; i < k; ++i) {
@@ -95,6 +99,7 @@ class FreeSetFactor {
   }
 
  private:
+  const NonnegativeQpColumns& K_;
   Index m_;
   Eigen::MatrixXd L_;
   std::vector<Index> free_;
@@ -103,6 +108,28 @@ class FreeSetFactor {
 }  // namespace
 
 NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b,
+                                       const Vector& start, const NonnegativeQpOptions& opt) {
+  struct Dense : NonnegativeQpColumns {
+    const Eigen::MatrixXd& K;
+    explicit Dense(const Eigen::MatrixXd& k) : K(k) {}
+    Index size() const override { return K.rows(); }
+    Eigen::MatrixXd block(const std::vector<Index>& rows,
+                          const std::vector<Index>& cols) const override {
+      Eigen::MatrixXd out(rows.size(), cols.size());
+      for (size_t j = 0; j < cols.size(); ++j)
+        for (size_t i = 0; i < rows.size(); ++i) out(i, j) = K(rows[i], cols[j]);
+      return out;
+    }
+    Vector times(const std::vector<Index>& cols, const Vector& x) const override {
+      Vector y = Vector::Zero(K.rows());
+      for (size_t j = 0; j < cols.size(); ++j) y += K.col(cols[j]) * x[j];
+      return y;
+    }
+  };
+  return solveNonnegativeQp(Dense(K), b, start, opt);
+}
+
+NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpColumns& K, const Vector& b,
                                        const Vector& start, const NonnegativeQpOptions& opt) {
   const Index m = b.size();
   NonnegativeQpResult r;
@@ -114,24 +141,19 @@ NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b
   const double startMax = given ? start.head(given).cwiseMax(0.0).maxCoeff() : 0.0;
   for (Index i = 0; i < given; ++i)
     if (start[i] > opt.startThreshold * startMax) z[i] = start[i];
-  FreeSetFactor factor(m);
+  FreeSetFactor factor(K);
   std::vector<char> isFree(m, 0);
   {
     std::vector<Index> warm;
     for (Index i = 0; i < m; ++i)
       if (z[i] > 0) warm.push_back(i);
-    factor.append(K, warm, opt.dependenceTolerance);
+    factor.append(warm, opt.dependenceTolerance);
     for (Index i : factor.free()) isFree[i] = 1;
     for (Index i = 0; i < m; ++i)
       if (!isFree[i]) z[i] = 0;  // a dependent warm row starts at its bound
   }
   // K_FF^-1 K_Fj: how the free multipliers must move for z_j to rise with their slacks kept 0.
-  auto freeResponse = [&](Index j) {
-    const std::vector<Index>& F = factor.free();
-    Vector kj(factor.size());
-    for (Index i = 0; i < factor.size(); ++i) kj[i] = K(F[i], j);
-    return factor.solve(kj);
-  };
+  auto freeResponse = [&](Index j) { return factor.solve(factor.freePart(j)); };
   for (; r.iterations < opt.maxIterations; ++r.iterations) {
     const std::vector<Index>& F = factor.free();
     const Index f = factor.size();
@@ -161,7 +183,7 @@ NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b
     for (Index i = 0; i < f; ++i) z[F[i]] = zs[i];
     // Slacks of the bound rows: w = K_{:,F} z_F - b.
     Vector w = -b;
-    for (Index i = 0; i < f; ++i) w.noalias() += K.col(F[i]) * zs[i];
+    if (f > 0) w += K.times(F, zs);
     std::vector<Index> violated;
     for (Index i = 0; i < m; ++i)
       if (!isFree[i] && w[i] < -opt.feasibilityTolerance) violated.push_back(i);
@@ -176,7 +198,7 @@ NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b
                       [&](Index a, Index c) { return w[a] < w[c]; });
     violated.resize(batch);
     const Index before = factor.size();
-    factor.append(K, violated, opt.dependenceTolerance);
+    factor.append(violated, opt.dependenceTolerance);
     for (Index i = before; i < factor.size(); ++i) isFree[factor.free()[i]] = 1;
     if (factor.size() > before) continue;
     // The most violated row depends on the free ones: raising z_j moves their multipliers by
@@ -201,7 +223,7 @@ NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b
       z[Fj[leave]] = 0;
       isFree[Fj[leave]] = 0;
       factor.remove(leave);
-      if (factor.append(K, {j}, opt.dependenceTolerance) == 1) {
+      if (factor.append({j}, opt.dependenceTolerance) == 1) {
         isFree[j] = 1;
         break;
       }

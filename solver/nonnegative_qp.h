@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
 #include "mesh/types.h"
+
 #include "solver/qp.h"
 
 namespace rmiq::solver {
@@ -34,8 +36,25 @@ struct NonnegativeQpResult {
   std::string message;
 };
 
+// K given by the blocks the method needs (between the free rows and the candidates to join
+// them) and products with the free columns: K = W'W is never formed for thousands of rows.
+class NonnegativeQpColumns {
+ public:
+  virtual ~NonnegativeQpColumns() = default;
+  virtual Index size() const = 0;  // m
+  // K(rows, cols).
+  virtual Eigen::MatrixXd block(const std::vector<Index>& rows,
+                                const std::vector<Index>& cols) const = 0;
+  // K(:, cols) x (all m rows).
+  virtual Vector times(const std::vector<Index>& cols, const Vector& x) const = 0;
+};
+
 // `start` (optional, any size up to K's): multipliers to start from (a previous solve with the
 // first rows); negative and tiny ones (NonnegativeQpOptions::startThreshold) are taken as 0.
+NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpColumns& K, const Vector& b,
+                                       const Vector& start,
+                                       const NonnegativeQpOptions& options = {});
+// The same for a dense K.
 NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b,
                                        const Vector& start,
                                        const NonnegativeQpOptions& options = {});

@@ -103,6 +103,26 @@ bool sameRow(const LinearRow& a, const LinearRow& b) {
   return a.rhs == b.rhs && a.terms == b.terms;
 }
 
+// [A(:, 0:first) B C ...] for column-major sparse matrices of equal height (A compressed).
+SparseMatrix hcat(const SparseMatrix& A, Index first, const std::vector<SparseMatrix>& parts) {
+  Index cols = first, entries = first ? A.outerIndexPtr()[first] : 0;
+  for (const SparseMatrix& p : parts) cols += p.cols(), entries += p.nonZeros();
+  SparseMatrix M(first || parts.empty() ? A.rows() : parts[0].rows(), cols);
+  M.reserve(entries);
+  Index c = 0;
+  for (Index j = 0; j < first; ++j, ++c) {
+    M.startVec(c);
+    for (SparseMatrix::InnerIterator it(A, j); it; ++it) M.insertBack(it.row(), c) = it.value();
+  }
+  for (const SparseMatrix& p : parts)
+    for (Index j = 0; j < p.cols(); ++j, ++c) {
+      M.startVec(c);
+      for (SparseMatrix::InnerIterator it(p, j); it; ++it) M.insertBack(it.row(), c) = it.value();
+    }
+  M.finalize();
+  return M;
+}
+
 // [A B] for column-major sparse matrices of equal height.
 SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
   SparseMatrix M(A.rows(), A.cols() + B.cols());
@@ -119,6 +139,86 @@ SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
   M.finalize();
   return M;
 }
+
+// K = W'W by blocks and products: rows of W reached by most columns (the top separators of the
+// elimination tree) are kept dense (as in gramMatrix), the others sparse by columns and rows.
+class GramColumns : public NonnegativeQpColumns {
+ public:
+  // (W's short rows are read from W by columns and copied once by rows; no other copy.)
+  explicit GramColumns(const SparseMatrix& W) : W_(W), m_(W.cols()), pos_(W.cols(), -1) {
+    const Index n = W.rows(), longMin = std::max<Index>(32, m_ / 4);
+    std::vector<Index> count(n, 0);
+    for (Index k = 0; k < W.nonZeros(); ++k) ++count[W.innerIndexPtr()[k]];
+    denseRow_.assign(n, -1);
+    Index nl = 0;
+    std::vector<int> start(n + 1, 0);
+    for (Index r = 0; r < n; ++r) {
+      if (count[r] > longMin) denseRow_[r] = nl++;
+      start[r + 1] = start[r] + (denseRow_[r] < 0 ? static_cast<int>(count[r]) : 0);
+    }
+    dense_ = Eigen::MatrixXd::Zero(nl, m_);
+    std::vector<int> cols(static_cast<size_t>(start[n]));
+    std::vector<double> vals(cols.size());
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (Index j = 0; j < m_; ++j)
+      for (SparseMatrix::InnerIterator it(W, j); it; ++it) {
+        const Index r = it.row();
+        if (denseRow_[r] >= 0) {
+          dense_(denseRow_[r], j) = it.value();
+        } else {
+          cols[static_cast<size_t>(next[r])] = static_cast<int>(j);
+          vals[static_cast<size_t>(next[r]++)] = it.value();
+        }
+      }
+    shortRows_ = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+        n, m_, start[n], start.data(), cols.data(), vals.data());
+  }
+  Index size() const override { return m_; }
+  Eigen::MatrixXd block(const std::vector<Index>& rows,
+                        const std::vector<Index>& cols) const override {
+    const Index nr = static_cast<Index>(rows.size()), nc = static_cast<Index>(cols.size());
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(nr, nc);
+    for (Index i = 0; i < nr; ++i) pos_[rows[i]] = i;
+    for (Index j = 0; j < nc; ++j)
+      for (SparseMatrix::InnerIterator it(W_, cols[j]); it; ++it) {
+        if (denseRow_[it.row()] >= 0) continue;
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator jt(shortRows_, it.row());
+             jt; ++jt) {
+          const Index p = pos_[jt.col()];
+          if (p >= 0) out(p, j) += it.value() * jt.value();
+        }
+      }
+    for (Index i = 0; i < nr; ++i) pos_[rows[i]] = -1;
+    if (dense_.rows() > 0) {
+      Eigen::MatrixXd Dr(dense_.rows(), nr), Dc(dense_.rows(), nc);
+      for (Index i = 0; i < nr; ++i) Dr.col(i) = dense_.col(rows[i]);
+      for (Index j = 0; j < nc; ++j) Dc.col(j) = dense_.col(cols[j]);
+      out.noalias() += Dr.transpose() * Dc;
+    }
+    return out;
+  }
+  Vector times(const std::vector<Index>& cols, const Vector& x) const override {
+    Vector u = Vector::Zero(W_.rows());
+    for (size_t j = 0; j < cols.size(); ++j)
+      for (SparseMatrix::InnerIterator it(W_, cols[j]); it; ++it)
+        if (denseRow_[it.row()] < 0) u[it.row()] += it.value() * x[static_cast<Index>(j)];
+    Vector y = shortRows_.transpose() * u;
+    if (dense_.rows() > 0) {
+      Vector v = Vector::Zero(dense_.rows());
+      for (size_t j = 0; j < cols.size(); ++j) v += dense_.col(cols[j]) * x[static_cast<Index>(j)];
+      y.noalias() += dense_.transpose() * v;
+    }
+    return y;
+  }
+
+ private:
+  const SparseMatrix& W_;
+  Index m_;
+  mutable std::vector<Index> pos_;  // position of a row in block()'s rows, else -1
+  std::vector<Index> denseRow_;     // per row of W: its row in dense_, or -1 (a short row)
+  Eigen::MatrixXd dense_;           // the long rows of W
+  Eigen::SparseMatrix<double, Eigen::RowMajor> shortRows_;  // the others (long ones empty)
+};
 
 // The original variable of each column if T only selects variables (one entry 1 per column,
 // as after eliminating fixes x_k = v), else nothing.
@@ -522,17 +622,16 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
   const double scaleD = 1.0 + session.h.lpNorm<Eigen::Infinity>();
   const double scaleP = 1.0 + d.lpNorm<Eigen::Infinity>();
   // (dense k x k systems: only worth it while the inequalities are fewer than the unknowns)
-  // From minActiveSetInSpanRows rows on, the dual active set solves the k x k problem (one
-  // factor updated, started from the last multipliers of the session) instead of the interior
-  // point, and more rows stay in the low-rank form.
+  // From minActiveSetInSpanRows rows on, the dual active set solves the k x k problem by the
+  // columns of K it needs (the free rows', never K itself), started from the session's last
+  // multipliers; W = L^-1 P C^T is then the only memory that grows with k.
   const bool activeSetInSpan = C.rows() >= opt.minActiveSetInSpanRows;
-  const double lowRankSize = static_cast<double>(C.rows()) * static_cast<double>(T.cols());
-  const bool lowRank =
-      allowLowRank && C.rows() <= T.cols() &&
-      (activeSetInSpan
-           ? C.rows() <= opt.maxActiveSetInSpanRows && lowRankSize <= opt.maxActiveSetInSpanLowRank
-           : C.rows() <= opt.maxLowRankRows && lowRankSize <= opt.maxDenseLowRank);
+  const bool denseInSpan =
+      C.rows() <= opt.maxLowRankRows &&
+      static_cast<double>(C.rows()) * static_cast<double>(T.cols()) <= opt.maxDenseLowRank;
+  const bool lowRank = allowLowRank && C.rows() <= T.cols() && (activeSetInSpan || denseInSpan);
   IpmState st;
+  bool sparse = !lowRank;
   if (session.activeSet()) {
     const ActiveSetResult as =
         solveDenseActiveSet(session.denseJ, y, Eigen::SparseMatrix<double, Eigen::RowMajor>(C), d,
@@ -542,6 +641,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
     st.message = as.message;
     st.iterations = as.iterations;
     st.z = as.duals;
+    sparse = false;
   } else if (lowRank) {
     // K = C H^-1 C^T = W^T W with W = L^-1 P C^T (sparse forward solves); the columns of rows
     // seen in an earlier solve of this session are reused.
@@ -553,45 +653,63 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       }
     const Index k = C.rows(), old = static_cast<Index>(reuse);
     SparseMatrix W(T.cols(), k);
+    bool wFits = true;
     if (k > old) {
-      const SparseMatrix fresh =
-          session.chol.forwardSolve(SparseMatrix(C.bottomRows(k - old).transpose()));
-      W = old ? hcat(session.cachedW.leftCols(old), fresh) : fresh;
+      // In blocks of columns while W stays within its budget (its fill is the rows' reach in
+      // the factor: Input_wheel about 800 of 55890 entries per column).
+      std::vector<SparseMatrix> parts;
+      double entries =
+          old ? static_cast<double>(session.cachedW.outerIndexPtr()[old]) : 0.0;  // compressed
+      const Index block = denseInSpan ? k - old : std::max<Index>(1, opt.forwardSolveBlock);
+      for (Index from = old; from < k && wFits; from += block) {
+        const Index cols = std::min(block, k - from);
+        parts.push_back(
+            session.chol.forwardSolve(SparseMatrix(C.middleRows(from, cols).transpose())));
+        entries += static_cast<double>(parts.back().nonZeros());
+        wFits = entries <= opt.maxLowRankEntries;
+      }
+      if (wFits) {
+        W = hcat(session.cachedW, old, parts);
+        parts.clear();
+      }
     } else {
       W = session.cachedW.leftCols(k);
     }
-    // (the active set keeps K between the rounds and forms only the new rows' products)
-    const bool extend = activeSetInSpan && old > 0 &&
-                        session.cachedK.rows() == static_cast<Index>(session.cachedRows.size());
-    Eigen::MatrixXd K = extend ? gramMatrixExtended(session.cachedK, old, W) : gramMatrix(W);
-    session.cachedK.resize(0, 0);
-    const SparseMatrix Ct = C.transpose();
-    const Vector b = d - C * y;
-    Vector a;
-    bool solved = false;
-    if (activeSetInSpan) {
-      NonnegativeQpOptions nno;
-      nno.feasibilityTolerance = opt.tolerance * scaleP;
-      NonnegativeQpResult nn = solveNonnegativeQp(
-          K, b, session.cachedZ.head(std::min<Index>(old, session.cachedZ.size())), nno);
-      if (nn.solved) {
-        solved = true;
-        a = std::move(nn.z);
-        st.status = QpStatus::Optimal;
-        st.iterations = nn.iterations;
-        st.z = a;
+    sparse = !wFits;  // (W over its budget: the sparse interior point)
+    if (wFits) {
+      const SparseMatrix Ct = C.transpose();
+      const Vector b = d - C * y;
+      Vector a;
+      bool solved = false;
+      if (activeSetInSpan) {
+        NonnegativeQpOptions nno;
+        nno.feasibilityTolerance = opt.tolerance * scaleP;
+        const GramColumns K(W);
+        NonnegativeQpResult nn = solveNonnegativeQp(
+            K, b, session.cachedZ.head(std::min<Index>(old, session.cachedZ.size())), nno);
+        if (nn.solved) {
+          solved = true;
+          a = std::move(nn.z);
+          st.status = QpStatus::Optimal;
+          st.iterations = nn.iterations;
+          st.z = a;
+        }
       }
+      // (the active set stops on violated rows dependent on the free ones: the interior point
+      // decides, on the dense K while it is small, else on the sparse system)
+      if (!solved && denseInSpan) {
+        interiorPointInSpan(gramMatrix(W), b, Ct, opt, scaleD, scaleP, a, st);
+        restoreBest(st, a, opt);
+        solved = true;
+      }
+      if (solved) y += session.chol.solve(Vector(Ct * a));  // H^-1 C^T a
+      sparse = !solved;
+      session.cachedRows = rows;
+      session.cachedW = std::move(W);
+      session.cachedZ = st.z;
     }
-    if (!solved) {  // (the active set stops on violated rows dependent on the free ones)
-      interiorPointInSpan(K, b, Ct, opt, scaleD, scaleP, a, st);
-      restoreBest(st, a, opt);
-    }
-    y += session.chol.solve(Vector(Ct * a));  // H^-1 C^T a
-    session.cachedRows = rows;
-    session.cachedW = std::move(W);
-    session.cachedZ = st.z;
-    if (activeSetInSpan) session.cachedK = std::move(K);
-  } else {
+  }
+  if (sparse) {
     interiorPointSparse(session.H, session.h, C, d, opt, scaleD, scaleP, y, st);
     restoreBest(st, y, opt);
   }

@@ -50,10 +50,12 @@ struct QpOptions {
   double maxDenseLowRank = 1e8;  // 1.2 GB of L^-1 P C^T at most (if it filled in)
   Index maxLowRankRows = 2000;   // and at most this many inequalities
   // From this many inequalities on, the low-rank k x k problem is solved by a dual active set
-  // (solver/nonnegative_qp.h) started from the session's last multipliers, up to these sizes.
+  // (solver/nonnegative_qp.h) started from the session's last multipliers, with any number of
+  // rows while L^-1 P C^T has at most maxLowRankEntries entries (computed forwardSolveBlock
+  // columns at a time; 12 bytes each).
   Index minActiveSetInSpanRows = 1000;
-  Index maxActiveSetInSpanRows = 6000;  // 2 x 288 MB of dense k x k matrices
-  double maxActiveSetInSpanLowRank = 4e8;  // (L^-1 P C^T fills little: Input_wheel 2.7M of 1.9e8)
+  double maxLowRankEntries = 3e7;  // (Input_wheel --layout: 14M for 15421 rows, peak 680 MB)
+  Index forwardSolveBlock = 2048;
   // At most this many unknowns (after eliminating the equalities): the dense dual active-set
   // method instead of the interior point (exact infeasibility, no trouble with feasible sets
   // without interior; the branch-and-bound nodes and small meshes).

@@ -94,19 +94,6 @@ TEST(SparseCholesky, GramMatrixOfShortAndLongRows) {
   EXPECT_LE((K - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
   EXPECT_EQ(K, K.transpose());
   EXPECT_EQ(gramMatrix(SparseMatrix(n, 0)).size(), 0);
-  // Extended from the Gram matrix of the first columns (a lazy round's new rows): the same
-  // W'W, from any split; a larger kept matrix contributes only its top-left block.
-  for (Index old : {Index{0}, Index{1}, Index{13}, Index{39}, k}) {
-    const Eigen::MatrixXd kept = old == k ? K : Eigen::MatrixXd(gramMatrix(W.leftCols(old)));
-    const Eigen::MatrixXd extended = gramMatrixExtended(kept, old, W);
-    EXPECT_LE((extended - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff())
-        << old;
-    EXPECT_EQ(extended, extended.transpose()) << old;
-  }
-  Eigen::MatrixXd larger = Eigen::MatrixXd::Constant(k + 5, k + 5, 1e9);
-  larger.topLeftCorner(20, 20) = gramMatrix(W.leftCols(20));
-  EXPECT_LE((gramMatrixExtended(larger, 20, W) - expected).cwiseAbs().maxCoeff(),
-            1e-12 * expected.cwiseAbs().maxCoeff());
 }
 
 TEST(SparseCholesky, ForwardSolveOfNoColumns) {

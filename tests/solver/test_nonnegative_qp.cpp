@@ -162,3 +162,26 @@ TEST(NonnegativeQp, LazyRoundsOfASessionAgreeWithTheInteriorPoint) {
   const QpResult last = a.solve(rows);
   EXPECT_LT((fresh.x - last.x).lpNorm<Eigen::Infinity>(), 1e-8);
 }
+
+// The ways out of the dual active set: rows that cannot hold together (it stops on the
+// unbounded dual; the sparse interior point certifies the infeasibility), and L^-1 P C^T over
+// its budget (QpOptions::maxLowRankEntries: the sparse interior point solves it).
+TEST(NonnegativeQp, SessionsFallBackToTheSparseInteriorPoint) {
+  std::vector<LinearRow> bounds;
+  const QuadraticProblem p = pushedGrid(30, 2.0, bounds);
+  QpOptions o;
+  o.minActiveSetInSpanRows = 1;
+  o.maxLowRankRows = 0;  // no dense interior point in the span
+  std::vector<LinearRow> contradictory = bounds;
+  contradictory.push_back({{{77, 1}}, 1});   // x_77 >= 1
+  contradictory.push_back({{{77, -1}}, 0});  // x_77 <= 0
+  const QpResult infeasible = QpSession(p, o).solve(contradictory);
+  EXPECT_EQ(infeasible.status, QpStatus::Infeasible) << infeasible.message;
+  const QpResult viaActiveSet = QpSession(p, o).solve(bounds);
+  ASSERT_EQ(viaActiveSet.status, QpStatus::Optimal) << viaActiveSet.message;
+  o.maxLowRankEntries = 10;
+  const QpResult overBudget = QpSession(p, o).solve(bounds);
+  ASSERT_EQ(overBudget.status, QpStatus::Optimal) << overBudget.message;
+  EXPECT_NEAR(overBudget.objective, viaActiveSet.objective,
+              1e-7 * (1 + std::fabs(viaActiveSet.objective)));
+}
