@@ -7,6 +7,7 @@
 
 #include "mesh/error.h"
 #include "mesh/predicates.h"
+#include "mesh/two_threads.h"
 #include "solver/elimination.h"
 
 namespace rmiq::param {
@@ -70,24 +71,33 @@ void dropInfeasibleFeatureLines(const TriMesh& mesh, const field::ChartLayout& l
     for (const solver::LinearRow& row : vars.featureLines)
       for (auto [k, a] : row.terms)
         if (k < 2 * vars.numWedges) onFeature[layout.wedgeVertex[k / 2]] = 1;
+    // Each triangle's test on its own (a small interior point each: Input_wheel's 14107 sharp
+    // edges, about 1.4 s a pass), the even and the odd ones on two threads.
+    std::vector<char> badFace(mesh.numFaces(), 0);
+    auto test = [&](Index parity) {
+      for (Index f = parity; f < mesh.numFaces(); f += 2) {
+        const auto& fv = mesh.faces[f];
+        if (!onFeature[fv[0]] && !onFeature[fv[1]] && !onFeature[fv[2]]) continue;
+        Index w[3];
+        for (int i = 0; i < 3; ++i) w[i] = layout.cornerWedge[3 * f + i];
+        bool bad = false;
+        for (int coord = 0; coord < 2; ++coord) {
+          auto var = [&](int i) { return coord ? vars.v(w[i]) : vars.u(w[i]); };
+          bad = bad || (sameRow(var(0), var(1)) && sameRow(var(1), var(2)));
+        }
+        if (!bad && options.orientationConstraints) {
+          const TriangleConstraints tc =
+              orientationConstraints(mesh, layout, vars, f, faceEdgeLength[f], options.orientation);
+          bad = !solver::feasibleWithEqualities(sub, T, tc.rows, options.qp);
+        }
+        badFace[f] = bad;
+      }
+    };
+    onTwoThreads([&] { test(0); }, [&] { test(1); });
     bool any = false;
     for (Index f = 0; f < mesh.numFaces(); ++f) {
-      const auto& fv = mesh.faces[f];
-      if (!onFeature[fv[0]] && !onFeature[fv[1]] && !onFeature[fv[2]]) continue;
-      Index w[3];
-      for (int i = 0; i < 3; ++i) w[i] = layout.cornerWedge[3 * f + i];
-      bool bad = false;
-      for (int coord = 0; coord < 2; ++coord) {
-        auto var = [&](int i) { return coord ? vars.v(w[i]) : vars.u(w[i]); };
-        bad = bad || (sameRow(var(0), var(1)) && sameRow(var(1), var(2)));
-      }
-      if (!bad && options.orientationConstraints) {
-        const TriangleConstraints tc =
-            orientationConstraints(mesh, layout, vars, f, faceEdgeLength[f], options.orientation);
-        bad = !solver::feasibleWithEqualities(sub, T, tc.rows, options.qp);
-      }
-      if (!bad) continue;
-      for (Index v : fv) release[v] = 1;
+      if (!badFace[f]) continue;
+      for (Index v : mesh.faces[f]) release[v] = 1;
       any = true;
     }
     if (!any) return;
