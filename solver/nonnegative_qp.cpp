@@ -13,7 +13,7 @@ namespace {
 // block of a buffer that grows with F.
 class FreeSetFactor {
  public:
-  FreeSetFactor(const NonnegativeQpColumns& K) : K_(K), m_(K.size()) {}
+  FreeSetFactor(const NonnegativeQpMatrix& K) : K_(K), m_(K.size()) {}
   Index size() const { return static_cast<Index>(free_.size()); }
   const std::vector<Index>& free() const { return free_; }
 
@@ -99,7 +99,7 @@ class FreeSetFactor {
   }
 
  private:
-  const NonnegativeQpColumns& K_;
+  const NonnegativeQpMatrix& K_;
   Index m_;
   Eigen::MatrixXd L_;
   std::vector<Index> free_;
@@ -109,7 +109,7 @@ class FreeSetFactor {
 
 NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b,
                                        const Vector& start, const NonnegativeQpOptions& opt) {
-  struct Dense : NonnegativeQpColumns {
+  struct Dense : NonnegativeQpMatrix {
     const Eigen::MatrixXd& K;
     explicit Dense(const Eigen::MatrixXd& k) : K(k) {}
     Index size() const override { return K.rows(); }
@@ -129,7 +129,7 @@ NonnegativeQpResult solveNonnegativeQp(const Eigen::MatrixXd& K, const Vector& b
   return solveNonnegativeQp(Dense(K), b, start, opt);
 }
 
-NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpColumns& K, const Vector& b,
+NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpMatrix& K, const Vector& b,
                                        const Vector& start, const NonnegativeQpOptions& opt) {
   const Index m = b.size();
   NonnegativeQpResult r;

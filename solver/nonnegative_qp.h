@@ -1,18 +1,17 @@
 // SPDX-License-Identifier: MIT
 // The dual of a QP with few inequalities: min 1/2 z'Kz - b'z subject to z >= 0, K = C H^-1 C'
-// dense symmetric positive semidefinite (solver/qp.cpp's low-rank path: the multipliers of the
+// symmetric positive semidefinite (solver/qp.cpp's low-rank path: the multipliers of the
 // rows C y >= d, and Kz - b = C y - d their slacks). A primal active-set method (Lawson and
 // Hanson's NNLS, for a quadratic): the free set's Cholesky factor is extended by blocks and
 // downdated by Givens rotations, so a lazy loop's next solve starts from the last multipliers
 // and costs a few updates of one factor instead of an interior point's dense k x k
 // factorization at each of its 15-20 iterations.
 #pragma once
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include "mesh/types.h"
-
 #include "solver/qp.h"
 
 namespace rmiq::solver {
@@ -29,7 +28,7 @@ struct NonnegativeQpOptions {
 };
 
 struct NonnegativeQpResult {
-  bool solved = false;  // false: stopped (dependent violated rows, or the iteration limit)
+  bool solved = false;  // false: stopped (rows that cannot hold together, or the iteration limit)
   Vector z;
   int iterations = 0;
   Index freeRows = 0;  // positive multipliers of the result
@@ -38,9 +37,9 @@ struct NonnegativeQpResult {
 
 // K given by the blocks the method needs (between the free rows and the candidates to join
 // them) and products with the free columns: K = W'W is never formed for thousands of rows.
-class NonnegativeQpColumns {
+class NonnegativeQpMatrix {
  public:
-  virtual ~NonnegativeQpColumns() = default;
+  virtual ~NonnegativeQpMatrix() = default;
   virtual Index size() const = 0;  // m
   // K(rows, cols).
   virtual Eigen::MatrixXd block(const std::vector<Index>& rows,
@@ -51,7 +50,7 @@ class NonnegativeQpColumns {
 
 // `start` (optional, any size up to K's): multipliers to start from (a previous solve with the
 // first rows); negative and tiny ones (NonnegativeQpOptions::startThreshold) are taken as 0.
-NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpColumns& K, const Vector& b,
+NonnegativeQpResult solveNonnegativeQp(const NonnegativeQpMatrix& K, const Vector& b,
                                        const Vector& start,
                                        const NonnegativeQpOptions& options = {});
 // The same for a dense K.

@@ -142,10 +142,10 @@ SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
 
 // K = W'W by blocks and products: rows of W reached by most columns (the top separators of the
 // elimination tree) are kept dense (as in gramMatrix), the others sparse by columns and rows.
-class GramColumns : public NonnegativeQpColumns {
+class SparseGram : public NonnegativeQpMatrix {
  public:
   // (W's short rows are read from W by columns and copied once by rows; no other copy.)
-  explicit GramColumns(const SparseMatrix& W) : W_(W), m_(W.cols()), pos_(W.cols(), -1) {
+  explicit SparseGram(const SparseMatrix& W) : W_(W), m_(W.cols()), pos_(W.cols(), -1) {
     const Index n = W.rows(), longMin = std::max<Index>(32, m_ / 4);
     std::vector<Index> count(n, 0);
     for (Index k = 0; k < W.nonZeros(); ++k) ++count[W.innerIndexPtr()[k]];
@@ -684,7 +684,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       if (activeSetInSpan) {
         NonnegativeQpOptions nno;
         nno.feasibilityTolerance = opt.tolerance * scaleP;
-        const GramColumns K(W);
+        const SparseGram K(W);
         NonnegativeQpResult nn = solveNonnegativeQp(
             K, b, session.cachedZ.head(std::min<Index>(old, session.cachedZ.size())), nno);
         if (nn.solved) {
