@@ -583,6 +583,27 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     out.quadCheck = timer.run("check-quads", [&] {
       return verify::checkQuadMesh(out.quads, shared.reference.get(), qo);
     });
+    if (opt.untangle && opt.improvePoorQuads && out.mapCheck.valid && out.quadCheck.valid &&
+        ex.stats.complete() && out.quadCheck.sjMin < UntangleOptions().targetQuality) {
+      PolyMesh moved = out.quads;
+      UntangleOptions uo;
+      uo.alsoWithoutFolds = true;
+      const UntangleResult u = timer.run(
+          "improve", [&] { return untangleFoldedQuads(moved, shared.reference.get(), uo); });
+      verify::QuadCheckReport again = timer.run(
+          "check-quads", [&] { return verify::checkQuadMesh(moved, shared.reference.get(), qo); });
+      const bool kept = again.valid && again.sjMin > out.quadCheck.sjMin;
+      if (opt.miqp.log)
+        opt.miqp.log("improve: " + std::to_string(u.badBefore) + " quads below " +
+                     std::to_string(uo.targetQuality) + " -> " + std::to_string(u.badAfter) + " (" +
+                     std::to_string(u.moves) + " moves), scaled Jacobian min " +
+                     std::to_string(out.quadCheck.sjMin) + " -> " + std::to_string(again.sjMin) +
+                     (kept ? "" : ", not kept"));
+      if (kept) {
+        out.quads = std::move(moved);
+        out.quadCheck = std::move(again);
+      }
+    }
     st.achievedEdgeLength = meanEdgeLength(out.quads);
     out.valid = out.mapCheck.valid && out.quadCheck.valid && ex.stats.complete();
     out.message.clear();

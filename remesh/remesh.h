@@ -133,6 +133,10 @@ struct RemeshOptions {
   bool refine = false;
   refine::RefineOptions refineOptions;
   bool untangle = true;  // move the vertices around quads folded on the surface (remesh/untangle.h)
+  // A valid attempt with quads below the untangling's target quality (scaled Jacobian 0.05, none
+  // folded): the same moves raise them (UntangleOptions::alsoWithoutFolds); kept only if the
+  // quads still verify and their worst is better.
+  bool improvePoorQuads = true;
   // Re-solve at sqrt 2 x the density while the quads fold on the surface.
   int maxRefinementAttempts = 6;
   // The next attempt's search starts on the second thread while this attempt's quads are

@@ -125,7 +125,7 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   };
   res.badBefore = count(opt.targetQuality), res.foldedBefore = count(0);
   res.badAfter = res.badBefore, res.foldedAfter = res.foldedBefore;
-  if (res.foldedBefore == 0) return res;
+  if (res.foldedBefore == 0 && !(opt.alsoWithoutFolds && res.badBefore > 0)) return res;
 
   // Quads and edge neighbours per vertex; boundary vertices stay where they are.
   const VertexRings vr(q);
@@ -183,7 +183,10 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         if (movedAt[q.face(f)[i]] > stuckAt[v]) return false;
     return true;
   };
-  for (int sweep = 0; sweep < opt.sweeps && count(0) > 0; ++sweep) {
+  // What the sweeps reduce: the folded quads, or (alsoWithoutFolds, none folded) the bad ones.
+  const double below = res.foldedBefore == 0 ? opt.targetQuality : 0.0;
+  fewestFolded = count(below);
+  for (int sweep = 0; sweep < opt.sweeps && count(below) > 0; ++sweep) {
     bool improved = false;
     res.sweeps = sweep + 1;
     for (Index v = 0; v < V; ++v) {
@@ -268,8 +271,8 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       improved = improved || best.worst > current.worst + 1e-9 ||
                  best.energy < current.energy * (1 - opt.minEnergyDecrease);
     }
-    const Index folded = count(0);
-    if (opt.afterSweep) opt.afterSweep(sweep + 1, folded);
+    const Index folded = count(below);
+    if (opt.afterSweep) opt.afterSweep(sweep + 1, count(0));
     if (folded < fewestFolded)
       fewestFolded = folded, stalled = 0;
     else

@@ -38,6 +38,9 @@ struct UntangleOptions {
   // A candidate's surface tests stop once one quad turned against the surface leaves it no
   // better than the best so far (the scores only fall with more tests: the same choice).
   bool stopAtRejection = true;
+  // Also without folded quads: then the moves raise the quads below targetQuality (nearly
+  // degenerate ones of a valid result), the worst around each moved vertex never lower.
+  bool alsoWithoutFolds = false;
   // Optional: called after each sweep with the sweeps made and the quads still folded (or
   // turned against the surface).
   std::function<void(int sweeps, Index folded)> afterSweep;

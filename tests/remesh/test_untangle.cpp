@@ -149,3 +149,30 @@ TEST(Untangle, ItsShortcutsChangeNothingButTheWork) {
 }
 
 }  // namespace
+
+// A valid mesh with one nearly degenerate quad (a corner of almost 180 degrees, scaled
+// Jacobian 0.04, none folded): the untangling leaves it alone unless asked to raise quads
+// below its target quality (UntangleOptions::alsoWithoutFolds); then it is above the target,
+// the mesh still valid with the same connectivity.
+TEST(Untangle, RaisesANearlyDegenerateQuadOnlyWhenAsked) {
+  Grid g = grid(6);
+  g.quads.positions[g.id(2, 2)] = Vec3(2.49 / 6, 2.49 / 6, 0);  // just short of (3,2)-(2,3)
+  const verify::QuadCheckReport start = verify::checkQuadMesh(g.quads, &g.surface);
+  ASSERT_TRUE(start.valid);
+  ASSERT_GT(start.sjMin, 0.0);
+  ASSERT_LT(start.sjMin, 0.05);
+  PolyMesh untouched = g.quads;
+  const remesh::UntangleResult none = remesh::untangleFoldedQuads(untouched, g.surface);
+  EXPECT_EQ(none.moves, 0);
+  EXPECT_EQ(untouched.positions, g.quads.positions);
+  remesh::UntangleOptions o;
+  o.alsoWithoutFolds = true;
+  const remesh::UntangleResult r = remesh::untangleFoldedQuads(g.quads, g.surface, o);
+  EXPECT_EQ(r.badBefore, 1);
+  EXPECT_EQ(r.badAfter, 0);
+  EXPECT_GT(r.moves, 0);
+  const verify::QuadCheckReport c = verify::checkQuadMesh(g.quads, &g.surface);
+  EXPECT_TRUE(c.valid);
+  EXPECT_GT(c.sjMin, o.targetQuality);
+  EXPECT_EQ(g.quads.corners, untouched.corners);
+}
