@@ -583,11 +583,11 @@ RemeshResult remeshOnce(const TriMesh& mesh, const Connectivity& conn, SharedAcr
     out.quadCheck = timer.run("check-quads", [&] {
       return verify::checkQuadMesh(out.quads, shared.reference.get(), qo);
     });
+    UntangleOptions uo;
+    uo.alsoWithoutFolds = true;
     if (opt.untangle && opt.improvePoorQuads && out.mapCheck.valid && out.quadCheck.valid &&
-        ex.stats.complete() && out.quadCheck.sjMin < UntangleOptions().targetQuality) {
+        ex.stats.complete() && out.quadCheck.sjMin < uo.targetQuality) {
       PolyMesh moved = out.quads;
-      UntangleOptions uo;
-      uo.alsoWithoutFolds = true;
       const UntangleResult u = timer.run(
           "improve", [&] { return untangleFoldedQuads(moved, shared.reference.get(), uo); });
       verify::QuadCheckReport again = timer.run(

@@ -164,8 +164,10 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
   };
   markBad();
   int rings = 0;  // grown so far
-  Index fewestFolded = count(0);
-  int stalled = 0;  // sweeps since the folded count last fell
+  // What the sweeps reduce: the folded quads, or (alsoWithoutFolds, none folded) the bad ones.
+  const double below = res.foldedBefore == 0 ? opt.targetQuality : 0.0;
+  Index fewestLeft = count(below);
+  int stalled = 0;  // sweeps since that count last fell
   std::vector<Vec3> candidates;
   std::vector<QuadScore> scores, bestScores;
   std::vector<size_t> testOrder;  // the quads around a vertex, in the order of their surface test
@@ -183,9 +185,6 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
         if (movedAt[q.face(f)[i]] > stuckAt[v]) return false;
     return true;
   };
-  // What the sweeps reduce: the folded quads, or (alsoWithoutFolds, none folded) the bad ones.
-  const double below = res.foldedBefore == 0 ? opt.targetQuality : 0.0;
-  fewestFolded = count(below);
   for (int sweep = 0; sweep < opt.sweeps && count(below) > 0; ++sweep) {
     bool improved = false;
     res.sweeps = sweep + 1;
@@ -271,14 +270,14 @@ UntangleResult untangleFoldedQuads(PolyMesh& q, const verify::ReferenceSurface& 
       improved = improved || best.worst > current.worst + 1e-9 ||
                  best.energy < current.energy * (1 - opt.minEnergyDecrease);
     }
-    const Index folded = count(below);
+    const Index left = count(below);
     if (opt.afterSweep) opt.afterSweep(sweep + 1, count(0));
-    if (folded < fewestFolded)
-      fewestFolded = folded, stalled = 0;
+    if (left < fewestLeft)
+      fewestLeft = left, stalled = 0;
     else
       ++stalled;
     if (!improved || stalled >= opt.stallSweeps) {
-      if (rings >= opt.ringGrowth || folded == 0) break;
+      if (rings >= opt.ringGrowth || left == 0) break;
       ++rings;
       grow();
       stalled = 0;

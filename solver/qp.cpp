@@ -92,8 +92,7 @@ struct QpSession::Impl {
   // Lazy loops append inequalities: L^-1 P C^T of the rows seen so far is kept and extended.
   mutable std::vector<LinearRow> cachedRows;
   mutable SparseMatrix cachedW;
-  mutable Vector cachedZ;           // their multipliers in the last solve
-  mutable Eigen::MatrixXd cachedK;  // W' W (kept for the active set's rounds only)
+  mutable Vector cachedZ;  // their multipliers in the last solve
   mutable Eigen::SparseMatrix<double, Eigen::RowMajor> Trows;  // T by rows, built on first use
 };
 
@@ -103,41 +102,29 @@ bool sameRow(const LinearRow& a, const LinearRow& b) {
   return a.rhs == b.rhs && a.terms == b.terms;
 }
 
-// [A(:, 0:first) B C ...] for column-major sparse matrices of equal height (A compressed).
-SparseMatrix hcat(const SparseMatrix& A, Index first, const std::vector<SparseMatrix>& parts) {
-  Index cols = first, entries = first ? A.outerIndexPtr()[first] : 0;
-  for (const SparseMatrix& p : parts) cols += p.cols(), entries += p.nonZeros();
-  SparseMatrix M(first || parts.empty() ? A.rows() : parts[0].rows(), cols);
+// [A(:, 0:first) B C ...] for column-major sparse matrices of equal height.
+SparseMatrix hcat(const SparseMatrix& A, Index first,
+                  const std::vector<const SparseMatrix*>& parts) {
+  Index cols = first, entries = first ? A.leftCols(first).nonZeros() : 0;
+  for (const SparseMatrix* p : parts) cols += p->cols(), entries += p->nonZeros();
+  SparseMatrix M(first || parts.empty() ? A.rows() : parts[0]->rows(), cols);
   M.reserve(entries);
   Index c = 0;
-  for (Index j = 0; j < first; ++j, ++c) {
-    M.startVec(c);
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) M.insertBack(it.row(), c) = it.value();
-  }
-  for (const SparseMatrix& p : parts)
-    for (Index j = 0; j < p.cols(); ++j, ++c) {
+  auto append = [&](const SparseMatrix& P, Index n) {
+    for (Index j = 0; j < n; ++j, ++c) {
       M.startVec(c);
-      for (SparseMatrix::InnerIterator it(p, j); it; ++it) M.insertBack(it.row(), c) = it.value();
+      for (SparseMatrix::InnerIterator it(P, j); it; ++it) M.insertBack(it.row(), c) = it.value();
     }
+  };
+  append(A, first);
+  for (const SparseMatrix* p : parts) append(*p, p->cols());
   M.finalize();
   return M;
 }
 
-// [A B] for column-major sparse matrices of equal height.
+// [A B].
 SparseMatrix hcat(const SparseMatrix& A, const SparseMatrix& B) {
-  SparseMatrix M(A.rows(), A.cols() + B.cols());
-  M.reserve(A.nonZeros() + B.nonZeros());
-  for (Index j = 0; j < A.cols(); ++j) {
-    M.startVec(j);
-    for (SparseMatrix::InnerIterator it(A, j); it; ++it) M.insertBack(it.row(), j) = it.value();
-  }
-  for (Index j = 0; j < B.cols(); ++j) {
-    M.startVec(A.cols() + j);
-    for (SparseMatrix::InnerIterator it(B, j); it; ++it)
-      M.insertBack(it.row(), A.cols() + j) = it.value();
-  }
-  M.finalize();
-  return M;
+  return hcat(A, A.cols(), {&B});
 }
 
 // K = W'W by blocks and products: rows of W reached by most columns (the top separators of the
@@ -658,8 +645,7 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
       // In blocks of columns while W stays within its budget (its fill is the rows' reach in
       // the factor: Input_wheel about 800 of 55890 entries per column).
       std::vector<SparseMatrix> parts;
-      double entries =
-          old ? static_cast<double>(session.cachedW.outerIndexPtr()[old]) : 0.0;  // compressed
+      double entries = old ? static_cast<double>(session.cachedW.leftCols(old).nonZeros()) : 0.0;
       const Index block = denseInSpan ? k - old : std::max<Index>(1, opt.forwardSolveBlock);
       for (Index from = old; from < k && wFits; from += block) {
         const Index cols = std::min(block, k - from);
@@ -669,7 +655,9 @@ QpResult QpSession::solve(const std::vector<LinearRow>& inequalities, bool allow
         wFits = entries <= opt.maxLowRankEntries;
       }
       if (wFits) {
-        W = hcat(session.cachedW, old, parts);
+        std::vector<const SparseMatrix*> fresh;
+        for (const SparseMatrix& p : parts) fresh.push_back(&p);
+        W = hcat(session.cachedW, old, fresh);
         parts.clear();
       }
     } else {
